@@ -1,8 +1,10 @@
 //! Fields → unknowns.
 //!
 //! Every scalar the model carries is a *variable*: `u_x, u_y` of each mesh node
-//! (`2·node + comp`) followed by the fracture pressure of each pressure node
-//! (`2·n_nodes + k`). Each variable is either a free unknown (an index into the Newton vector) or
+//! (`2·node + comp`), then the fracture pressure of each pressure node (`2·n_nodes + k`), then
+//! the matrix pore pressure of each matrix-pressure node (`2·n_nodes + n_pnodes + m`; the corner
+//! nodes of the unsplit mesh: p_m is continuous across interfaces, linear on quadratic
+//! triangles). Each variable is either a free unknown (an index into the Newton vector) or
 //! fixed (Dirichlet). Several variables may share one unknown (a rigid plate's `u_y`).
 
 /// Marker of a fixed variable in [`DofMap::var_dof`].
@@ -16,6 +18,8 @@ pub enum Field {
     U,
     /// Fracture fluid pressure (1 per pressure node).
     Pf,
+    /// Matrix pore pressure (1 per corner node of the unsplit mesh).
+    Pm,
 }
 
 impl Field {
@@ -23,6 +27,7 @@ impl Field {
         match self {
             Field::U => "u",
             Field::Pf => "p_f",
+            Field::Pm => "p_m",
         }
     }
 }
@@ -32,6 +37,7 @@ impl Field {
 pub struct DofMap {
     pub n_nodes: usize,
     pub n_pnodes: usize,
+    pub n_mnodes: usize,
     /// Unknown of each variable, or [`FIXED`].
     pub var_dof: Vec<usize>,
     /// Field of each unknown.
@@ -41,8 +47,14 @@ pub struct DofMap {
 impl DofMap {
     /// Numbers the variables: `fixed[v]` marks Dirichlet variables; `ties` lists groups of
     /// variables that share one unknown.
-    pub fn new(n_nodes: usize, n_pnodes: usize, fixed: &[bool], ties: &[Vec<usize>]) -> DofMap {
-        let nv = 2 * n_nodes + n_pnodes;
+    pub fn new(
+        n_nodes: usize,
+        n_pnodes: usize,
+        n_mnodes: usize,
+        fixed: &[bool],
+        ties: &[Vec<usize>],
+    ) -> DofMap {
+        let nv = 2 * n_nodes + n_pnodes + n_mnodes;
         let mut var_dof = vec![FIXED; nv];
         let mut tie_of = vec![usize::MAX; nv];
         for (i, t) in ties.iter().enumerate() {
@@ -56,7 +68,13 @@ impl DofMap {
             if fixed[v] {
                 continue;
             }
-            let field = if v < 2 * n_nodes { Field::U } else { Field::Pf };
+            let field = if v < 2 * n_nodes {
+                Field::U
+            } else if v < 2 * n_nodes + n_pnodes {
+                Field::Pf
+            } else {
+                Field::Pm
+            };
             if tie_of[v] != usize::MAX {
                 let t = tie_of[v];
                 if tie_dof[t] == FIXED {
@@ -72,6 +90,7 @@ impl DofMap {
         DofMap {
             n_nodes,
             n_pnodes,
+            n_mnodes,
             var_dof,
             dof_field,
         }
@@ -93,6 +112,22 @@ impl DofMap {
     #[inline]
     pub fn pf_var(&self, k: usize) -> usize {
         2 * self.n_nodes + k
+    }
+
+    #[inline]
+    pub fn pm_var(&self, m: usize) -> usize {
+        2 * self.n_nodes + self.n_pnodes + m
+    }
+
+    /// Field of variable `v`.
+    pub fn var_field(&self, v: usize) -> Field {
+        if v < 2 * self.n_nodes {
+            Field::U
+        } else if v < 2 * self.n_nodes + self.n_pnodes {
+            Field::Pf
+        } else {
+            Field::Pm
+        }
     }
 
     /// Number of unknowns of each field.

@@ -9,7 +9,7 @@
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
-use crate::case::{physics, Case, LeakoffModel, TractionSpec};
+use crate::case::{physics, Case, LeakoffModel, Permeability, TractionSpec};
 use crate::constitutive::cohesive::CohesiveLaw;
 use crate::constitutive::elastic::{
     in_situ_stress, p_wave_speed, plane_modulus, plane_strain_d, traction,
@@ -19,8 +19,14 @@ use crate::mesh::{Mesh, MeshOptions};
 use crate::terms::{
     cohesive::Cohesive, dry_pressure::DryPressure, frac_flow::FractureFlow,
     frac_pressure::FracturePressure, frac_storage::FractureStorage, injection::Injection,
-    leakoff::CarterLeakoff, stress_div::StressDivergence, traction::BoundaryTraction, History,
-    InterfaceGeometry, Term,
+    leakoff::CarterLeakoff,
+    poro::{
+        BiotCoupling, CoupledLeakoff, DarcyFlow, MatrixInflow, MatrixStorage, PointForce,
+        PoroElements, PoroMaterial,
+    },
+    stress_div::StressDivergence,
+    traction::BoundaryTraction,
+    History, InterfaceGeometry, Term,
 };
 
 /// A setup error (the mesh and the case disagree), one line naming the file and key.
@@ -45,8 +51,11 @@ pub struct Scales {
     pub force: f64,
     /// Pressure (Pa).
     pub p: f64,
-    /// Fluid rate (m²/s).
+    /// Fluid rate (m²/s) of the fracture mass rows.
     pub q: f64,
+    /// Fluid rate (m²/s) of the matrix mass rows: the injection rate, or the rate at which the
+    /// matrix content changes by its undrained response to `stress` over `time.end`.
+    pub q_m: f64,
 }
 
 /// Coefficient c of the measured apparent-toughness error ΔG/G ≈ c p² h / K_Ic² caused by the
@@ -92,6 +101,17 @@ pub struct Model {
     pub hydraulic: Vec<bool>,
     /// Pressure nodes connected to an injection point.
     pub pnode_hydraulic: Vec<bool>,
+    /// Poroelastic element matrices (scenes with matrix flow).
+    pub poro: Option<Arc<PoroElements>>,
+    /// Poroelastic constants by region.
+    pub poro_materials: Vec<PoroMaterial>,
+    /// Elastic matrix by region.
+    pub d_regions: Vec<[[f64; 3]; 3]>,
+    /// p_m variable of each mesh node (`usize::MAX` at mid-side nodes or without matrix flow).
+    pub pm_var_of_node: Vec<usize>,
+    pub coupled: Option<Arc<CoupledLeakoff>>,
+    /// Point probes, located in the mesh.
+    pub probes: Vec<crate::probes::Located>,
     pub warnings: Vec<String>,
 }
 
@@ -125,6 +145,10 @@ impl Model {
         )?;
         let physics = physics::expand(&case);
         let has_pf = physics.fields.contains(&Field::Pf);
+        let has_pm = physics.fields.contains(&Field::Pm);
+        if has_pm && mesh.order == 1 {
+            return Err(cerr("mesh.element_order = 1 with matrix flow (rock.permeability): linear displacement with linear pore pressure is not inf-sup stable and oscillates in the undrained limit; use element_order = 2 (quadratic u, linear p_m)".into()));
+        }
         let mut warnings = Vec::new();
         let rock = &case.rock;
         let e_prime = plane_modulus(rock.youngs_modulus, rock.poisson_ratio);
@@ -141,12 +165,47 @@ impl Model {
         } else {
             0
         };
-        let nv = 2 * n_nodes + n_pnodes;
+        // matrix-pressure nodes: the corner nodes of the unsplit mesh
+        let mut pm_of_base = vec![usize::MAX; n_nodes];
+        let mut n_mnodes = 0;
+        if has_pm {
+            for t in 0..mesh.num_cells() {
+                for &n in &mesh.cell(t)[..3] {
+                    let b = mesh.base_of[n];
+                    if pm_of_base[b] == usize::MAX {
+                        pm_of_base[b] = n_mnodes;
+                        n_mnodes += 1;
+                    }
+                }
+            }
+        }
+        let pm_first = 2 * n_nodes + n_pnodes;
+        let pm_var_of_node: Vec<usize> = (0..n_nodes)
+            .map(|n| {
+                let m = pm_of_base[mesh.base_of[n]];
+                if m == usize::MAX {
+                    usize::MAX
+                } else {
+                    pm_first + m
+                }
+            })
+            .collect();
+        let nv = 2 * n_nodes + n_pnodes + n_mnodes;
+        // initial (hydrostatic) pore pressure at a point
+        let pp = &case.pore_pressure;
+        let rho_g = [
+            case.fluid.density * pp.gravity[0],
+            case.fluid.density * pp.gravity[1],
+        ];
+        let p_init = |p: [f64; 2]| {
+            pp.initial + rho_g[0] * (p[0] - pp.datum[0]) + rho_g[1] * (p[1] - pp.datum[1])
+        };
 
         // ---- boundary conditions
         let mut fixed = vec![false; nv];
         let mut x0 = vec![0.0; nv];
         let mut traction_edges = Vec::new();
+        let mut inflow_edges: Vec<([usize; 2], [f64; 2])> = Vec::new();
         let names = || {
             let mut v: Vec<String> = mesh.line_groups.iter().map(|g| g.name.clone()).collect();
             v.extend(mesh.point_groups.iter().map(|g| g.name.clone()));
@@ -172,6 +231,31 @@ impl Model {
                     }
                 }
             }
+            if bc.p_m.is_some() || bc.drained {
+                for &n in &nodes {
+                    let v = pm_var_of_node[n];
+                    if v != usize::MAX {
+                        fixed[v] = true;
+                        x0[v] = bc.p_m.unwrap_or_else(|| p_init(mesh.nodes[n]));
+                    }
+                }
+            }
+            if let Some(q_in) = bc.inflow {
+                let g = mesh.line_group(&bc.group).ok_or_else(|| {
+                    cerr(format!(
+                        "bc[{i}].inflow: group '{}' is a point, not a line",
+                        bc.group
+                    ))
+                })?;
+                for e in &g.edges {
+                    let (a, b) = (mesh.nodes[e.nodes[0]], mesh.nodes[e.nodes[1]]);
+                    let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+                    inflow_edges.push((
+                        [pm_var_of_node[e.nodes[0]], pm_var_of_node[e.nodes[1]]],
+                        [0.5 * len * q_in, 0.5 * len * q_in],
+                    ));
+                }
+            }
             if let Some(t) = &bc.traction {
                 let g = mesh.line_group(&bc.group).ok_or_else(|| {
                     cerr(format!(
@@ -187,22 +271,7 @@ impl Model {
                     if e.triangles.len() != 1 {
                         return Err(cerr(format!("bc[{i}].traction: group '{}' is an internal line; tractions apply on the outer boundary", bc.group)));
                     }
-                    let t = e.triangles[0];
-                    let c = mesh.cell(t);
-                    let (a, b) = (mesh.nodes[e.nodes[0]], mesh.nodes[e.nodes[1]]);
-                    let third = c
-                        .iter()
-                        .take(3)
-                        .map(|&n| mesh.nodes[n])
-                        .find(|p| *p != a && *p != b)
-                        .unwrap_or(a);
-                    let mut nrm = [b[1] - a[1], a[0] - b[0]];
-                    let len = (nrm[0] * nrm[0] + nrm[1] * nrm[1]).sqrt();
-                    nrm = [nrm[0] / len, nrm[1] / len];
-                    // outward: away from the triangle's third corner
-                    if (third[0] - a[0]) * nrm[0] + (third[1] - a[1]) * nrm[1] > 0.0 {
-                        nrm = [-nrm[0], -nrm[1]];
-                    }
+                    let nrm = outward_normal(&mesh, e);
                     let tr = traction(sigma0, nrm);
                     let mut xs = [[0.0; 2]; 3];
                     for k in 0..3 {
@@ -213,6 +282,62 @@ impl Model {
                     traction_edges.push((e.nodes, xs, [tr[0] + extra[0], tr[1] + extra[1]]));
                 }
             }
+        }
+
+        // ---- loads of the poroelastic verification scenes
+        let mut ties: Vec<Vec<usize>> = Vec::new();
+        let mut plate: Option<(usize, f64)> = None;
+        let lo = &case.loads;
+        if let Some(sig) = lo.top_traction_compressive {
+            let g = mesh.line_group(&lo.top_group).ok_or_else(|| {
+                cerr(format!(
+                    "loads.top_group = \"{}\": no such physical line in the mesh (have: {})",
+                    lo.top_group,
+                    names()
+                ))
+            })?;
+            for e in &g.edges {
+                if e.triangles.len() != 1 {
+                    return Err(cerr(format!("loads.top_group: '{}' is an internal line; loads apply on the outer boundary", lo.top_group)));
+                }
+                let nrm = outward_normal(&mesh, e);
+                let mut xs = [[0.0; 2]; 3];
+                for k in 0..3 {
+                    if e.nodes[k] != usize::MAX {
+                        xs[k] = mesh.nodes[e.nodes[k]];
+                    }
+                }
+                traction_edges.push((e.nodes, xs, [-sig * nrm[0], -sig * nrm[1]]));
+            }
+        }
+        if let Some(f) = lo.plate_force {
+            let g = mesh.line_group(&lo.plate_group).ok_or_else(|| {
+                cerr(format!(
+                    "loads.plate_group = \"{}\": no such physical line in the mesh (have: {})",
+                    lo.plate_group,
+                    names()
+                ))
+            })?;
+            let first = g.edges.first().ok_or_else(|| {
+                cerr(format!("loads.plate_group: '{}' has no edge", lo.plate_group))
+            })?;
+            let nrm = outward_normal(&mesh, first);
+            for e in &g.edges {
+                let n = outward_normal(&mesh, e);
+                if (n[0] * nrm[0] + n[1] * nrm[1]) < 1.0 - 1e-9 || nrm[0].abs() > 1e-9 {
+                    return Err(cerr(format!("loads.plate_group: '{}' must be one straight line y = const (the plate moves along y)", lo.plate_group)));
+                }
+            }
+            let nodes = mesh.line_group_nodes(g);
+            let vars: Vec<usize> = nodes.iter().map(|&n| 2 * n + 1).collect();
+            if vars.iter().any(|&v| fixed[v]) {
+                return Err(cerr(format!(
+                    "loads.plate_group: a node of '{}' has a prescribed u_y",
+                    lo.plate_group
+                )));
+            }
+            plate = Some((vars[0], -nrm[1] * f * lo.plate_share));
+            ties.push(vars);
         }
 
         // ---- cohesive law
@@ -406,15 +531,111 @@ impl Model {
         let geo = Arc::new(geo);
 
         // ---- unknowns
-        let dofs = DofMap::new(n_nodes, n_pnodes, &fixed, &[]);
+        let dofs = DofMap::new(n_nodes, n_pnodes, n_mnodes, &fixed, &ties);
+
+        // ---- materials by region
+        let nreg = mesh.regions.len().max(1);
+        let mut region_keys: Vec<Option<&crate::case::RegionMaterial>> = vec![None; nreg];
+        for (i, rm) in case.regions.iter().enumerate() {
+            let r = mesh.regions.iter().position(|n| *n == rm.name).ok_or_else(|| {
+                cerr(format!(
+                    "regions[{i}].name = \"{}\": no such physical surface in the mesh (have: {})",
+                    rm.name,
+                    mesh.regions.join(", ")
+                ))
+            })?;
+            region_keys[r] = Some(rm);
+        }
+        let d_regions: Vec<[[f64; 3]; 3]> = region_keys
+            .iter()
+            .map(|rk| {
+                plane_strain_d(
+                    rk.and_then(|r| r.youngs_modulus)
+                        .unwrap_or(rock.youngs_modulus),
+                    rk.and_then(|r| r.poisson_ratio)
+                        .unwrap_or(rock.poisson_ratio),
+                )
+            })
+            .collect();
+        let mut poro_materials = Vec::new();
+        if has_pm {
+            for (r, rk) in region_keys.iter().enumerate() {
+                let e = rk.and_then(|r| r.youngs_modulus).unwrap_or(rock.youngs_modulus);
+                let nu = rk.and_then(|r| r.poisson_ratio).unwrap_or(rock.poisson_ratio);
+                let k_dry = e / (3.0 * (1.0 - 2.0 * nu));
+                let alpha = rk
+                    .and_then(|r| r.biot_coefficient)
+                    .or(rock.biot_coefficient)
+                    .unwrap_or_else(|| rock.grain_bulk_modulus.map_or(1.0, |ks| 1.0 - k_dry / ks));
+                let phi = rk.and_then(|r| r.porosity).or(rock.porosity);
+                let mb = rk
+                    .and_then(|r| r.biot_modulus)
+                    .or(rock.biot_modulus)
+                    .or_else(|| {
+                        let (phi, kl) = (phi?, case.fluid.bulk_modulus?);
+                        let inv_ks = rock.grain_bulk_modulus.map_or(0.0, |k| 1.0 / k);
+                        Some(1.0 / (phi / kl + (alpha - phi) * inv_ks))
+                    })
+                    .ok_or_else(|| cerr("rock.biot_modulus is required for matrix flow".into()))?;
+                if !(alpha > phi.unwrap_or(0.0) && alpha <= 1.0) {
+                    return Err(cerr(format!(
+                        "region '{}': derived Biot coefficient α = 1 − K_dry/K_s = {alpha:.4} is outside (φ, 1]; check rock.grain_bulk_modulus",
+                        mesh.regions.get(r).cloned().unwrap_or_default()
+                    )));
+                }
+                let k = rk
+                    .and_then(|r| r.permeability.as_ref())
+                    .or(rock.permeability.as_ref())
+                    .map_or([0.0; 3], Permeability::tensor);
+                let mu = case.fluid.viscosity;
+                poro_materials.push(PoroMaterial {
+                    alpha,
+                    biot_modulus: mb,
+                    mobility: [k[0] / mu, k[1] / mu, k[2] / mu],
+                });
+            }
+        }
+        // initial pore pressure where it is not prescribed
+        if has_pm {
+            for n in 0..n_nodes {
+                let v = pm_var_of_node[n];
+                if v != usize::MAX && !fixed[v] {
+                    x0[v] = p_init(mesh.nodes[n]);
+                }
+            }
+        }
 
         // ---- terms
-        let d = vec![
-            plane_strain_d(rock.youngs_modulus, rock.poisson_ratio);
-            mesh.regions.len().max(1)
-        ];
         let mut terms: Vec<Box<dyn Term>> =
-            vec![Box::new(StressDivergence::new(&mesh, &d, sigma0))];
+            vec![Box::new(StressDivergence::new(&mesh, &d_regions, sigma0))];
+        let mut poro = None;
+        if has_pm {
+            let p0v = |v: usize| {
+                // initial value of a p_m variable (prescribed or hydrostatic)
+                x0[v]
+            };
+            let pe = Arc::new(PoroElements::new(
+                &mesh,
+                &pm_var_of_node,
+                &poro_materials,
+                &d_regions,
+                case.solver.pressure_stabilization.unwrap_or(true),
+                rho_g,
+                &p0v,
+            ));
+            terms.push(Box::new(BiotCoupling(pe.clone())));
+            terms.push(Box::new(MatrixStorage(pe.clone())));
+            terms.push(Box::new(DarcyFlow(pe.clone())));
+            if !inflow_edges.is_empty() {
+                terms.push(Box::new(MatrixInflow {
+                    edges: inflow_edges,
+                }));
+            }
+            poro = Some(pe);
+        }
+        if let Some((var, force)) = plate {
+            terms.push(Box::new(PointForce { var, force }));
+        }
         if !traction_edges.is_empty() {
             terms.push(Box::new(BoundaryTraction::new(mesh.order, traction_edges)));
         }
@@ -425,6 +646,7 @@ impl Model {
             }));
         }
         let mut storage = None;
+        let mut coupled = None;
         let mut leakoff = None;
         let mut injection = None;
         if has_pf {
@@ -463,6 +685,32 @@ impl Model {
                 terms.push(Box::new(lk.clone()));
                 leakoff = Some(lk);
             }
+            if case.leakoff.model == LeakoffModel::Coupled && has_pm {
+                let mob = poro_materials
+                    .iter()
+                    .map(|m| m.mobility[0].max(m.mobility[1]))
+                    .fold(0.0, f64::max);
+                let exchange = case
+                    .leakoff
+                    .exchange_coefficient
+                    .unwrap_or(100.0 * mob / h_frac);
+                let elems = geo
+                    .elems
+                    .iter()
+                    .enumerate()
+                    .map(|(e, g)| {
+                        let ie = &mesh.interfaces.elements[e];
+                        (
+                            [2 * n_nodes + g.pnodes[0], 2 * n_nodes + g.pnodes[1]],
+                            [pm_var_of_node[ie.minus[0]], pm_var_of_node[ie.minus[1]]],
+                            0.5 * g.length,
+                        )
+                    })
+                    .collect();
+                let cl = Arc::new(CoupledLeakoff { elems, exchange });
+                terms.push(Box::new(CoupledRef(cl.clone())));
+                coupled = Some(cl);
+            }
             terms.push(Box::new(DryPressure {
                 first_var: 2 * n_nodes,
                 n: n_pnodes,
@@ -476,6 +724,11 @@ impl Model {
             .shmin_compressive
             .max(case.stress.shmax_compressive)
             .max(law.map_or(0.0, |l| l.sigma_t))
+            .max(case.loads.top_traction_compressive.map_or(0.0, f64::abs))
+            .max({
+                let bb = mesh.bbox();
+                case.loads.plate_force.map_or(0.0, f64::abs) / (bb[2] - bb[0]).max(1e-300)
+            })
             .max(1e5);
         let length = if h_frac.is_finite() {
             h_frac
@@ -489,6 +742,15 @@ impl Model {
         } else {
             length * u / case.time.end
         };
+        let q_m = if injection.as_ref().is_some_and(|i| i.rate > 0.0) {
+            q
+        } else {
+            // undrained content change of the domain under `stress`, per time.end
+            let bb = mesh.bbox();
+            let area = (bb[2] - bb[0]) * (bb[3] - bb[1]);
+            let m = poro_materials.first().map_or(1.0, |m| 1.0 / m.biot_modulus);
+            area * stress * (m + 1.0 / e_prime) / case.time.end
+        };
         let scales = Scales {
             stress,
             length,
@@ -496,11 +758,12 @@ impl Model {
             force: stress * length,
             p: stress,
             q,
+            q_m,
         };
         let pnode_hydraulic: Vec<bool> = (0..n_pnodes).map(|i| dist_inj[i].is_finite()).collect();
         let c_p = p_wave_speed(rock.youngs_modulus, rock.poisson_ratio, rock.density);
         let dt_crit = mesh.h_min() / c_p;
-        Ok(Model {
+        let mut model = Model {
             case,
             mesh,
             physics,
@@ -523,8 +786,16 @@ impl Model {
             h_frac,
             hydraulic,
             pnode_hydraulic,
+            poro,
+            poro_materials,
+            d_regions,
+            pm_var_of_node,
+            coupled,
+            probes: Vec::new(),
             warnings,
-        })
+        };
+        model.probes = crate::probes::locate(&model, &model.case.probes).map_err(cerr)?;
+        Ok(model)
     }
 
     /// Typical magnitude of each variable (for scaling and finite-difference checks).
@@ -539,6 +810,57 @@ impl Model {
             })
             .collect()
     }
+
+    /// Change of the matrix fluid content from t = 0 at state `x` (m²; 0 without matrix flow).
+    pub fn matrix_content(&self, x: &[f64]) -> f64 {
+        self.poro.as_ref().map_or(0.0, |p| p.content(x))
+    }
+}
+
+/// A shared [`CoupledLeakoff`] as a term (the solver also reads its rates).
+struct CoupledRef(Arc<CoupledLeakoff>);
+impl Term for CoupledRef {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn num_elements(&self) -> usize {
+        self.0.num_elements()
+    }
+    fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
+        self.0.element_vars(e, vars)
+    }
+    fn is_active(&self, e: usize, ctx: &crate::terms::Ctx) -> bool {
+        self.0.is_active(e, ctx)
+    }
+    fn evaluate(
+        &self,
+        e: usize,
+        ctx: &crate::terms::Ctx,
+        vars: &[usize],
+        r: &mut [f64],
+        k: Option<&mut [f64]>,
+    ) {
+        self.0.evaluate(e, ctx, vars, r, k)
+    }
+}
+
+/// Outward unit normal of a boundary edge (away from its triangle's third corner).
+fn outward_normal(mesh: &Mesh, e: &crate::mesh::GroupEdge) -> [f64; 2] {
+    let c = mesh.cell(e.triangles[0]);
+    let (a, b) = (mesh.nodes[e.nodes[0]], mesh.nodes[e.nodes[1]]);
+    let third = c
+        .iter()
+        .take(3)
+        .map(|&n| mesh.nodes[n])
+        .find(|p| *p != a && *p != b)
+        .unwrap_or(a);
+    let mut nrm = [b[1] - a[1], a[0] - b[0]];
+    let len = (nrm[0] * nrm[0] + nrm[1] * nrm[1]).sqrt();
+    nrm = [nrm[0] / len, nrm[1] / len];
+    if (third[0] - a[0]) * nrm[0] + (third[1] - a[1]) * nrm[1] > 0.0 {
+        nrm = [-nrm[0], -nrm[1]];
+    }
+    nrm
 }
 
 /// f64 with a total order, for the Dijkstra heap.

@@ -98,6 +98,13 @@ pub struct Summary {
     pub fracture_volume_m3: f64,
     pub leakoff_volume_m3: f64,
     pub mass_balance_error: f64,
+    /// Change of the matrix fluid content and the fluid that entered through drained
+    /// boundaries (m³ per m; scenes with matrix flow).
+    pub matrix_volume_m3: f64,
+    pub boundary_inflow_m3: f64,
+    pub coupled_leakoff_m3: f64,
+    /// Probe values at the end of the run.
+    pub probes: std::collections::BTreeMap<String, f64>,
     pub final_metrics: FractureMetrics,
     pub snapshots: Vec<Snapshot>,
     pub warnings: Vec<String>,
@@ -107,6 +114,7 @@ pub struct Summary {
 pub struct DofCounts {
     pub u: usize,
     pub p_f: usize,
+    pub p_m: usize,
     pub total: usize,
     pub jacobian_nnz: usize,
 }
@@ -155,7 +163,7 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         net_pressure_pa: met.net_pressure_pa,
         injected_volume_m3: sim.injected / share,
         fracture_volume_m3: stored / share,
-        leakoff_volume_m3: sim.leaked / share,
+        leakoff_volume_m3: (sim.leaked + sim.leaked_coupled) / share,
         mass_balance_error: mb,
         half_length_m: met.half_length_m,
         max_aperture_m: met.max_aperture_m,
@@ -173,7 +181,47 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         } else {
             Vec::new()
         },
+        extra: extra_values(sim, rep),
     }
+}
+
+/// Names of the history columns after the per-cluster lengths: the matrix-flow volumes (scenes
+/// with p_m) and the probes.
+pub fn extra_columns(m: &Model) -> Vec<String> {
+    let mut v = Vec::new();
+    if m.poro.is_some() {
+        v.extend(
+            [
+                "matrix_volume_m3",
+                "boundary_inflow_m3",
+                "coupled_leakoff_m3",
+                "residual_pm",
+            ]
+            .map(String::from),
+        );
+    }
+    v.extend(m.probes.iter().map(|p| p.name.clone()));
+    v
+}
+
+fn extra_values(sim: &Simulation, rep: Option<&StepReport>) -> Vec<f64> {
+    let m = &sim.model;
+    let share = m.inj_point.as_ref().map_or(1.0, |p| p.share);
+    let mut v = Vec::new();
+    if m.poro.is_some() {
+        v.extend([
+            sim.matrix_volume() / share,
+            sim.boundary_inflow / share,
+            sim.leaked_coupled / share,
+            rep.map_or(0.0, |r| r.res_m),
+        ]);
+    }
+    v.extend(
+        m.probes
+            .iter()
+            .map(|p| crate::probes::value(m, &sim.x, p)),
+    );
+    v
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -221,7 +269,12 @@ pub fn run_loaded(
     } else {
         Vec::new()
     };
-    let mut hist = HistoryWriter::create(&out_dir.join("history.csv"), &clusters).map_err(oerr)?;
+    let mut hist = HistoryWriter::create(
+        &out_dir.join("history.csv"),
+        &clusters,
+        &extra_columns(&sim.model),
+    )
+    .map_err(oerr)?;
     let mut fields = if opts.no_fields {
         None
     } else {
@@ -373,6 +426,7 @@ fn build_summary(
         dofs: DofCounts {
             u: m.dofs.count(Field::U),
             p_f: m.dofs.count(Field::Pf),
+            p_m: m.dofs.count(Field::Pm),
             total: m.dofs.n_dofs(),
             jacobian_nnz: sim.assembler.nnz(),
         },
@@ -409,8 +463,16 @@ fn build_summary(
         median_dt_over_dt_crit: median_dt / m.dt_crit,
         injected_volume_m3: sim.injected / share,
         fracture_volume_m3: sim.fracture_volume() / share,
-        leakoff_volume_m3: sim.leaked / share,
+        leakoff_volume_m3: (sim.leaked + sim.leaked_coupled) / share,
         mass_balance_error: sim.mass_balance_error(),
+        matrix_volume_m3: sim.matrix_volume() / share,
+        boundary_inflow_m3: sim.boundary_inflow / share,
+        coupled_leakoff_m3: sim.leaked_coupled / share,
+        probes: m
+            .probes
+            .iter()
+            .map(|p| (p.name.clone(), crate::probes::value(m, &sim.x, p)))
+            .collect(),
         final_metrics,
         snapshots: snaps.to_vec(),
         warnings: m.warnings.clone(),

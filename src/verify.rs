@@ -188,11 +188,31 @@ pub fn verify_command(
         "kgd" => vec!["kgd_toughness", "kgd_viscosity"],
         "kgd-toughness" | "kgd_toughness" => vec!["kgd_toughness"],
         "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
+        "terzaghi" | "mandel" | "poro" => {
+            let names: Vec<&str> = if which == "poro" {
+                vec!["terzaghi", "mandel"]
+            } else {
+                vec![which]
+            };
+            let mut failed = Vec::new();
+            for n in names {
+                let v = crate::verify_poro::verify_poro(cases, n, out, sets)?;
+                failed.extend(crate::verify_poro::report(n, &v));
+            }
+            return if failed.is_empty() {
+                Ok(())
+            } else {
+                Err((
+                    1,
+                    format!("verification targets missed: {}", failed.join("; ")),
+                ))
+            };
+        }
         other => {
             return Err((
                 2,
                 format!(
-                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-viscosity)"
+                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-viscosity, terzaghi, mandel, poro)"
                 ),
             ));
         }

@@ -132,11 +132,19 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
             x[v] = 1e-3 * d0 * rnd();
         }
     }
+    // matrix pore pressure (scenes with matrix flow)
+    for v in base + m.dofs.n_pnodes..m.dofs.n_vars() {
+        x[v] = 4e6 * (1.0 + 0.3 * rnd());
+    }
     (x, hist)
 }
 
 fn check(order: usize) {
-    let m = model(order, "", &["mesh.refine=2"]);
+    check_with(order, &["mesh.refine=2"]);
+}
+
+fn check_with(order: usize, sets: &[&str]) {
+    let m = model(order, "", sets);
     let (x, hist) = rich_state(&m);
     let x_old = m.x0.clone();
     let t_wet: Vec<f64> = hist
@@ -199,6 +207,24 @@ fn every_term_matches_finite_differences_p1() {
 #[test]
 fn every_term_matches_finite_differences_p2() {
     check(2);
+}
+
+/// The poroelastic terms (Biot coupling, storage, anisotropic Darcy with gravity) and the coupled
+/// leak-off exchange, on the same rich interface state with a varying pore pressure.
+#[test]
+fn poroelastic_terms_match_finite_differences() {
+    check_with(
+        2,
+        &[
+            "mesh.refine=1",
+            "rock.permeability=[1e-15, 3e-16, 1e-16]",
+            "rock.biot_coefficient=0.8",
+            "rock.biot_modulus=1e10",
+            "pore_pressure.gravity=[0, -9.81]",
+            "pore_pressure.initial=3e6",
+            "leakoff.model=coupled",
+        ],
+    );
 }
 
 #[test]

@@ -19,6 +19,8 @@ pub struct Assembler {
     pub row_idx: Vec<usize>,
     pub values: Vec<f64>,
     pub residual: Vec<f64>,
+    /// Residual of the fixed (Dirichlet) variables, by variable: the reaction they need.
+    pub fixed_residual: Vec<f64>,
     /// Per term: start of each element's slot block in `slots`.
     offsets: Vec<Vec<usize>>,
     slots: Vec<u32>,
@@ -107,12 +109,21 @@ impl Assembler {
             row_idx,
             values: vec![0.0; nnz],
             residual: vec![0.0; n],
+            fixed_residual: vec![0.0; dofs.n_vars()],
             offsets,
             slots,
             vars: Vec::new(),
             r_loc: Vec::new(),
             k_loc: Vec::new(),
         }
+    }
+
+    /// Sum of the residuals of the fixed variables of field `f` at the last assembly.
+    pub fn fixed_sum(&self, dofs: &DofMap, f: crate::dof::Field) -> f64 {
+        (0..dofs.n_vars())
+            .filter(|&v| dofs.var_dof[v] == FIXED && dofs.var_field(v) == f)
+            .map(|v| self.fixed_residual[v])
+            .sum()
     }
 
     pub fn nnz(&self) -> usize {
@@ -122,6 +133,7 @@ impl Assembler {
     /// Assembles the residual (and the Jacobian when `jacobian` is true) of all terms at `ctx`.
     pub fn assemble(&mut self, terms: &[Box<dyn Term>], dofs: &DofMap, ctx: &Ctx, jacobian: bool) {
         self.residual.iter_mut().for_each(|r| *r = 0.0);
+        self.fixed_residual.iter_mut().for_each(|r| *r = 0.0);
         if jacobian {
             self.values.iter_mut().for_each(|v| *v = 0.0);
         }
@@ -147,6 +159,8 @@ impl Assembler {
                     let d = dofs.var_dof[v];
                     if d != FIXED {
                         self.residual[d] += self.r_loc[i];
+                    } else {
+                        self.fixed_residual[v] += self.r_loc[i];
                     }
                 }
                 if want_j {

@@ -57,6 +57,18 @@ pub struct Case {
     pub solver: Solver,
     #[serde(default)]
     pub bc: Vec<BoundaryCondition>,
+    /// Matrix pore pressure: initial state and gravity (scenes with matrix flow).
+    #[serde(default)]
+    pub pore_pressure: PorePressure,
+    /// Prescribed loads of the verification scenes (Terzaghi, Mandel).
+    #[serde(default)]
+    pub loads: Loads,
+    /// Per-region material overrides of `[rock]`.
+    #[serde(default)]
+    pub regions: Vec<RegionMaterial>,
+    /// Point probes: one history.csv column each.
+    #[serde(default)]
+    pub probes: Vec<Probe>,
     #[serde(default)]
     pub output: Output,
     pub verify: Option<Verify>,
@@ -88,6 +100,115 @@ pub struct Rock {
     /// Bulk density (kg/m³): P-wave speed for the explicit dt_crit reported beside the implicit dt.
     #[serde(default = "d_density_rock")]
     pub density: f64,
+    /// Intrinsic permeability k (m²): a number (isotropic), `[kxx, kyy]` or `[kxx, kyy, kxy]`.
+    /// Giving it switches the matrix pore pressure p_m on (0 = undrained rock).
+    pub permeability: Option<Permeability>,
+    /// Biot coefficient α (−), in (φ, 1]. Default: 1 − K_dry/K_s with `grain_bulk_modulus`, else 1.
+    pub biot_coefficient: Option<f64>,
+    /// Biot modulus M_b (Pa). Default: 1/M_b = φ/K_l + (α − φ)/K_s from `porosity`,
+    /// `fluid.bulk_modulus` and `grain_bulk_modulus`.
+    pub biot_modulus: Option<f64>,
+    /// Porosity φ (−), in (0, 1).
+    pub porosity: Option<f64>,
+    /// Bulk modulus of the solid grains K_s (Pa); absent = incompressible grains.
+    pub grain_bulk_modulus: Option<f64>,
+}
+
+/// Permeability: isotropic or a tensor.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum Permeability {
+    Isotropic(f64),
+    Tensor(Vec<f64>),
+}
+
+impl Permeability {
+    /// `[kxx, kyy, kxy]` (m²).
+    pub fn tensor(&self) -> [f64; 3] {
+        match self {
+            Permeability::Isotropic(k) => [*k, *k, 0.0],
+            Permeability::Tensor(v) => [
+                v.first().copied().unwrap_or(f64::NAN),
+                v.get(1).copied().unwrap_or(f64::NAN),
+                v.get(2).copied().unwrap_or(0.0),
+            ],
+        }
+    }
+}
+
+/// Material overrides for one physical surface.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionMaterial {
+    /// Physical surface name.
+    pub name: String,
+    pub youngs_modulus: Option<f64>,
+    pub poisson_ratio: Option<f64>,
+    pub permeability: Option<Permeability>,
+    pub biot_coefficient: Option<f64>,
+    pub biot_modulus: Option<f64>,
+    pub porosity: Option<f64>,
+}
+
+/// Initial pore pressure and gravity of the matrix flow.
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PorePressure {
+    /// Initial pore pressure p_m0 at the datum (Pa).
+    #[serde(default)]
+    pub initial: f64,
+    /// Gravity vector g (m/s²) in Darcy's law; the initial pore pressure is then hydrostatic,
+    /// p_m0(x) = initial + ρ_l g·(x − datum). Default [0, 0].
+    #[serde(default)]
+    pub gravity: [f64; 2],
+    /// Point (m) where the pore pressure equals `initial`.
+    #[serde(default)]
+    pub datum: [f64; 2],
+}
+
+/// Loads of the poroelastic verification scenes, applied at t = 0⁺ and held.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Loads {
+    /// Normal compressive traction on the group `top_group` (Pa, compression +).
+    pub top_traction_compressive: Option<f64>,
+    #[serde(default = "d_top")]
+    pub top_group: String,
+    /// Total compressive force 2F on a rigid, frictionless plate (N per metre of height): the
+    /// u_y of every node of `plate_group` is one unknown, loaded by `plate_share · plate_force`.
+    pub plate_force: Option<f64>,
+    #[serde(default = "d_top")]
+    pub plate_group: String,
+    /// Fraction of the plate in the model: 1 for the whole slab, 0.5 for a half or quarter model
+    /// cut along x = 0.
+    #[serde(default = "d_one")]
+    pub plate_share: f64,
+}
+fn d_top() -> String {
+    "top".into()
+}
+impl Default for Loads {
+    fn default() -> Self {
+        Loads {
+            top_traction_compressive: None,
+            top_group: d_top(),
+            plate_force: None,
+            plate_group: d_top(),
+            plate_share: 1.0,
+        }
+    }
+}
+
+/// A point probe: the value of one field at a point, one history.csv column.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Probe {
+    /// Column name in history.csv.
+    pub name: String,
+    /// Point (m).
+    pub point: [f64; 2],
+    /// `"ux"`, `"uy"`, `"p_m"` or `"p_f"`.
+    pub field: String,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
@@ -116,6 +237,8 @@ pub struct Fluid {
     /// Density (kg/m³).
     #[serde(default = "d_density_fluid")]
     pub density: f64,
+    /// Bulk modulus K_l (Pa) of the pore fluid, for a Biot modulus derived from the porosity.
+    pub bulk_modulus: Option<f64>,
 }
 fn d_visc() -> f64 {
     1e-3
@@ -126,6 +249,7 @@ impl Default for Fluid {
             viscosity: d_visc(),
             compressibility: 0.0,
             density: d_density_fluid(),
+            bulk_modulus: None,
         }
     }
 }
@@ -197,6 +321,10 @@ pub struct Leakoff {
     /// Carter coefficient C_L (m/s^0.5): q_L = 2 C_L / sqrt(t − t0) over both faces.
     #[serde(default)]
     pub carter_coefficient: f64,
+    /// Coupled leak-off: exchange coefficient λ (m/(Pa·s)) of q_L = λ (p_f − p_m) per unit length
+    /// of wetted fracture (both faces). Default: 100 k/(μ h_f), large enough that p_m follows p_f
+    /// on the wetted faces.
+    pub exchange_coefficient: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -233,6 +361,9 @@ pub struct Solver {
     pub line_search: Option<bool>,
     /// Use the previous steps to extrapolate the initial Newton guess.
     pub predictor: Option<bool>,
+    /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
+    /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
+    pub pressure_stabilization: Option<bool>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -246,6 +377,14 @@ pub struct BoundaryCondition {
     pub uy: Option<f64>,
     /// Traction: `"in_situ"` (σ0·n: the far field in equilibrium) or `[tx, ty]` (Pa) added to it.
     pub traction: Option<TractionSpec>,
+    /// Prescribed matrix pore pressure (Pa) on the group's nodes.
+    pub p_m: Option<f64>,
+    /// Drained: p_m held at its initial value on the group (`true`). `false` (default) is
+    /// undrained / no flux.
+    #[serde(default)]
+    pub drained: bool,
+    /// Fluid flux into the matrix through the group (m/s: volume per unit area and time).
+    pub inflow: Option<f64>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -283,6 +422,15 @@ impl Default for Output {
         }
     }
 }
+
+/// Analytic solutions a case's `[verify]` may name.
+pub const VERIFY_SOLUTIONS: [&str; 5] = [
+    "kgd_toughness",
+    "kgd_viscosity",
+    "kgd_leakoff_toughness",
+    "terzaghi",
+    "mandel",
+];
 
 /// Which analytic solution `monofrac verify` compares this case with.
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -333,6 +481,132 @@ impl Case {
         case.mesh.file = resolve(path, &case.mesh.file);
         case.validate().map_err(cerr)?;
         Ok(case)
+    }
+
+    /// Ranges of the poroelastic keys (`[rock]`, `[[regions]]`, `[pore_pressure]`, `[loads]`,
+    /// `[[probes]]`).
+    fn validate_poro(&self, c: &mut Checker) {
+        let r = &self.rock;
+        let mut mats: Vec<(String, Option<&Permeability>, Option<f64>, Option<f64>, Option<f64>)> =
+            vec![(
+                "rock".into(),
+                r.permeability.as_ref(),
+                r.biot_coefficient,
+                r.biot_modulus,
+                r.porosity,
+            )];
+        for (i, m) in self.regions.iter().enumerate() {
+            mats.push((
+                format!("regions[{i}]"),
+                m.permeability.as_ref(),
+                m.biot_coefficient.or(r.biot_coefficient),
+                m.biot_modulus,
+                m.porosity.or(r.porosity),
+            ));
+            if let Some(v) = m.youngs_modulus {
+                c.pos(&format!("regions[{i}].youngs_modulus"), v);
+            }
+            if let Some(v) = m.poisson_ratio {
+                c.open_range(&format!("regions[{i}].poisson_ratio"), v, -1.0, 0.5);
+            }
+            if m.permeability.is_some() && r.permeability.is_none() {
+                c.errors.push(format!("regions[{i}].permeability: set rock.permeability too (matrix flow is a property of the scene)"));
+            }
+        }
+        for (who, perm, alpha, mb, phi) in mats {
+            if let Some(p) = perm {
+                if let Permeability::Tensor(v) = p {
+                    if v.len() != 2 && v.len() != 3 {
+                        c.errors.push(format!(
+                            "{who}.permeability: give k, [kxx, kyy] or [kxx, kyy, kxy] (m²), not {} values",
+                            v.len()
+                        ));
+                    }
+                }
+                let k = p.tensor();
+                for (j, &kv) in k.iter().enumerate().take(2) {
+                    let key = format!("{who}.permeability[{j}]");
+                    if c.finite(&key, kv) && kv < 0.0 {
+                        c.fail(&key, kv, "must be >= 0 (m²)");
+                    }
+                }
+                if k[0] * k[1] < k[2] * k[2] {
+                    c.errors.push(format!(
+                        "{who}.permeability = [{:e}, {:e}, {:e}]: the tensor is not positive semi-definite (kxy² > kxx·kyy)",
+                        k[0], k[1], k[2]
+                    ));
+                }
+            }
+            if let Some(v) = phi {
+                if c.finite(&format!("{who}.porosity"), v) && !(v > 0.0 && v < 1.0) {
+                    c.fail(&format!("{who}.porosity"), v, "must be in (0, 1)");
+                }
+            }
+            if let Some(a) = alpha {
+                let lo = phi.filter(|p| p.is_finite()).unwrap_or(0.0);
+                if c.finite(&format!("{who}.biot_coefficient"), a) && !(a > lo && a <= 1.0) {
+                    c.fail(
+                        &format!("{who}.biot_coefficient"),
+                        a,
+                        &format!("must be in (φ, 1] = ({lo}, 1]"),
+                    );
+                }
+            }
+            if let Some(v) = mb {
+                c.pos(&format!("{who}.biot_modulus"), v);
+            }
+        }
+        if let Some(v) = r.grain_bulk_modulus {
+            c.pos("rock.grain_bulk_modulus", v);
+        }
+        if let Some(v) = self.fluid.bulk_modulus {
+            c.pos("fluid.bulk_modulus", v);
+        }
+        if r.permeability.is_some()
+            && r.biot_modulus.is_none()
+            && !(r.porosity.is_some() && self.fluid.bulk_modulus.is_some())
+        {
+            c.errors.push("rock.biot_modulus (Pa) is required for a scene with matrix flow (or give rock.porosity and fluid.bulk_modulus to derive it)".into());
+        }
+        let pp = &self.pore_pressure;
+        c.finite("pore_pressure.initial", pp.initial);
+        c.finite("pore_pressure.gravity[0]", pp.gravity[0]);
+        c.finite("pore_pressure.gravity[1]", pp.gravity[1]);
+        c.finite("pore_pressure.datum[0]", pp.datum[0]);
+        c.finite("pore_pressure.datum[1]", pp.datum[1]);
+        let l = &self.loads;
+        if let Some(v) = l.top_traction_compressive {
+            c.finite("loads.top_traction_compressive", v);
+        }
+        if let Some(v) = l.plate_force {
+            c.finite("loads.plate_force", v);
+        }
+        c.range("loads.plate_share", l.plate_share, 0.0, 1.0, false);
+        if l.plate_share <= 0.0 {
+            c.fail("loads.plate_share", l.plate_share, "must be in (0, 1]");
+        }
+        for (i, p) in self.probes.iter().enumerate() {
+            if !["ux", "uy", "p_m", "p_f"].contains(&p.field.as_str()) {
+                c.errors.push(format!(
+                    "probes[{i}].field = \"{}\": expected \"ux\", \"uy\", \"p_m\" or \"p_f\"",
+                    p.field
+                ));
+            }
+            if p.field == "p_m" && r.permeability.is_none() {
+                c.errors.push(format!(
+                    "probes[{i}] ('{}'): field p_m needs matrix flow (rock.permeability)",
+                    p.name
+                ));
+            }
+            c.finite(&format!("probes[{i}].point[0]"), p.point[0]);
+            c.finite(&format!("probes[{i}].point[1]"), p.point[1]);
+            if p.name.is_empty() || p.name.contains(',') {
+                c.errors.push(format!(
+                    "probes[{i}].name = \"{}\": must be a non-empty column name without commas",
+                    p.name
+                ));
+            }
+        }
     }
 
     /// Range checks of every key, with the key named in the message.
@@ -413,9 +687,13 @@ impl Case {
                 "must be > 0 with leakoff.model = \"carter\"",
             );
         }
-        if self.leakoff.model == LeakoffModel::Coupled {
-            c.errors.push("leakoff.model = \"coupled\" needs matrix flow (rock.permeability), which this build's scene does not have yet; use \"carter\" or \"none\"".into());
+        if self.leakoff.model == LeakoffModel::Coupled && self.rock.permeability.is_none() {
+            c.errors.push("leakoff.model = \"coupled\" needs matrix flow: set rock.permeability (m²), or use \"carter\" or \"none\"".into());
         }
+        if let Some(v) = self.leakoff.exchange_coefficient {
+            c.pos("leakoff.exchange_coefficient", v);
+        }
+        self.validate_poro(&mut c);
         let t = &self.time;
         c.pos("time.end", t.end);
         for (k, v) in [
@@ -449,9 +727,34 @@ impl Case {
             c.range("solver.tolerance", v, 1e-15, 1e-2, true);
         }
         for (i, b) in self.bc.iter().enumerate() {
-            if b.ux.is_none() && b.uy.is_none() && b.traction.is_none() {
+            if b.ux.is_none()
+                && b.uy.is_none()
+                && b.traction.is_none()
+                && b.p_m.is_none()
+                && !b.drained
+                && b.inflow.is_none()
+            {
                 c.errors.push(format!(
-                    "bc[{i}] (group '{}'): give ux, uy or traction",
+                    "bc[{i}] (group '{}'): give ux, uy, traction, p_m, drained or inflow",
+                    b.group
+                ));
+            }
+            if b.p_m.is_some() && b.drained {
+                c.errors.push(format!(
+                    "bc[{i}] (group '{}'): give p_m or drained = true, not both",
+                    b.group
+                ));
+            }
+            if let Some(v) = b.p_m {
+                c.finite(&format!("bc[{i}].p_m"), v);
+            }
+            if let Some(v) = b.inflow {
+                c.finite(&format!("bc[{i}].inflow"), v);
+            }
+            let wants_pm = b.p_m.is_some() || b.drained || b.inflow.is_some();
+            if wants_pm && self.rock.permeability.is_none() {
+                c.errors.push(format!(
+                    "bc[{i}] (group '{}'): p_m, drained and inflow need matrix flow (set rock.permeability)",
                     b.group
                 ));
             }
@@ -485,9 +788,9 @@ impl Case {
             }
         }
         if let Some(v) = &self.verify {
-            if v.solution != "kgd_toughness" && v.solution != "kgd_viscosity" {
+            if !VERIFY_SOLUTIONS.contains(&v.solution.as_str()) {
                 c.errors.push(format!(
-                    "verify.solution = \"{}\": expected \"kgd_toughness\" or \"kgd_viscosity\"",
+                    "verify.solution = \"{}\": expected one of {VERIFY_SOLUTIONS:?}",
                     v.solution
                 ));
             }

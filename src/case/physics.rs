@@ -36,5 +36,21 @@ pub fn expand(case: &Case) -> Physics {
             terms.push("carter_leakoff");
         }
     }
+    if case.rock.permeability.is_some() {
+        fields.push(Field::Pm);
+        terms.extend(["biot_coupling", "matrix_storage", "darcy_flow"]);
+        if case.bc.iter().any(|b| b.inflow.is_some()) {
+            terms.push("matrix_inflow");
+        }
+        if fractures && case.injection.is_some() && case.leakoff.model == LeakoffModel::Coupled {
+            terms.push("coupled_leakoff");
+        }
+    }
+    if case.loads.top_traction_compressive.is_some() && !terms.contains(&"boundary_traction") {
+        terms.push("boundary_traction");
+    }
+    if case.loads.plate_force.is_some() {
+        terms.push("plate_force");
+    }
     Physics { fields, terms }
 }

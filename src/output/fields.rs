@@ -1,4 +1,5 @@
-//! Field output for ParaView: per output time a bulk `.vtu` (displacement, stress, region) and a
+//! Field output for ParaView: per output time a bulk `.vtu` (displacement, total stress, pore
+//! pressure where the scene has matrix flow, region) and a
 //! fracture `.vtu` (the interface elements as lines carrying aperture, pressure, damage), both
 //! listed in `fields.pvd` as parts 0 and 1 of each time step.
 
@@ -6,7 +7,6 @@ use std::path::{Path, PathBuf};
 
 use super::pvd::PvdWriter;
 use super::vtu::{write_vtu, CellKind, Field, FieldData, OutputError, VtuMesh};
-use crate::constitutive::elastic::plane_strain_d;
 use crate::fem::tri_gradients;
 use crate::solve::Simulation;
 
@@ -44,7 +44,22 @@ impl FieldWriter {
         let disp: Vec<[f64; 2]> = (0..mesh.nodes.len())
             .map(|n| [x[2 * n], x[2 * n + 1]])
             .collect();
-        let d = plane_strain_d(m.case.rock.youngs_modulus, m.case.rock.poisson_ratio);
+        // pore pressure at every node: corners carry p_m, mid-side nodes the mean of their edge
+        let mut pore = vec![0.0; mesh.nodes.len()];
+        if m.poro.is_some() {
+            for t in 0..mesh.num_cells() {
+                let c = mesh.cell(t);
+                let pc = [0, 1, 2].map(|k| x[m.pm_var_of_node[c[k]]]);
+                for k in 0..3 {
+                    pore[c[k]] = pc[k];
+                }
+                if npe == 6 {
+                    for (k, (a, b)) in [(0, 1), (1, 2), (2, 0)].into_iter().enumerate() {
+                        pore[c[3 + k]] = 0.5 * (pc[a] + pc[b]);
+                    }
+                }
+            }
+        }
         let mut stress = Vec::with_capacity(mesh.num_cells());
         for t in 0..mesh.num_cells() {
             let xy = mesh.cell_coords(t);
@@ -64,11 +79,23 @@ impl FieldWriter {
                 eps[1] += g[k][1] * x[2 * n + 1];
                 eps[2] += g[k][1] * x[2 * n] + g[k][0] * x[2 * n + 1];
             }
+            let d = &m.d_regions[mesh.cell_region[t].min(m.d_regions.len() - 1)];
             let mut s = m.sigma0;
             for i in 0..3 {
                 for j in 0..3 {
                     s[i] += d[i][j] * eps[j];
                 }
+            }
+            if let Some(pe) = &m.poro {
+                // total stress: − α (p_m − p_m0) at the centroid
+                let c = mesh.cell(t);
+                let alpha = m.poro_materials[mesh.cell_region[t]].alpha;
+                let dp: f64 = (0..3)
+                    .map(|k| x[m.pm_var_of_node[c[k]]] - pe.p0[t][k])
+                    .sum::<f64>()
+                    / 3.0;
+                s[0] -= alpha * dp;
+                s[1] -= alpha * dp;
             }
             stress.push(s);
         }
@@ -80,10 +107,23 @@ impl FieldWriter {
                 points: &mesh.nodes,
                 cells: &cells,
             },
-            &[Field {
-                name: "displacement",
-                data: FieldData::Vector2(&disp),
-            }],
+            &if m.poro.is_some() {
+                vec![
+                    Field {
+                        name: "displacement",
+                        data: FieldData::Vector2(&disp),
+                    },
+                    Field {
+                        name: "pore_pressure",
+                        data: FieldData::Scalar(&pore),
+                    },
+                ]
+            } else {
+                vec![Field {
+                    name: "displacement",
+                    data: FieldData::Vector2(&disp),
+                }]
+            },
             &[
                 Field {
                     name: "stress",

@@ -35,6 +35,8 @@ pub struct Row {
     pub factor_s: f64,
     /// Per-cluster lengths, in cluster order.
     pub cluster_lengths: Vec<f64>,
+    /// Values of the extra columns (matrix-flow volumes, probes), in header order.
+    pub extra: Vec<f64>,
 }
 
 pub const COLUMNS: [&str; 21] = [
@@ -74,8 +76,13 @@ fn io(path: &Path, e: impl std::fmt::Display) -> OutputError {
 }
 
 impl HistoryWriter {
-    /// Creates the file with its header; `clusters` names the per-cluster length columns.
-    pub fn create(path: &Path, clusters: &[String]) -> Result<HistoryWriter, OutputError> {
+    /// Creates the file with its header; `clusters` names the per-cluster length columns, `extra`
+    /// the columns after them.
+    pub fn create(
+        path: &Path,
+        clusters: &[String],
+        extra: &[String],
+    ) -> Result<HistoryWriter, OutputError> {
         let f = File::create(path).map_err(|e| OutputError::Io {
             path: path.to_path_buf(),
             source: e,
@@ -83,6 +90,7 @@ impl HistoryWriter {
         let mut w = csv::Writer::from_writer(BufWriter::new(f));
         let mut head: Vec<String> = COLUMNS.iter().map(|s| s.to_string()).collect();
         head.extend(clusters.iter().map(|c| format!("length_m_{c}")));
+        head.extend(extra.iter().cloned());
         w.write_record(&head).map_err(|e| io(path, e))?;
         w.flush().map_err(|e| io(path, e))?;
         Ok(HistoryWriter {
@@ -117,6 +125,7 @@ impl HistoryWriter {
             f(r.factor_s),
         ];
         rec.extend(r.cluster_lengths.iter().map(|&v| f(v)));
+        rec.extend(r.extra.iter().map(|&v| f(v)));
         self.w.write_record(&rec).map_err(|e| io(&self.path, e))?;
         self.w.flush().map_err(|e| io(&self.path, e))
     }

@@ -88,10 +88,12 @@ pub struct StepReport {
     pub cuts: usize,
     pub res_u: f64,
     pub res_p: f64,
+    /// Scaled residual of the matrix mass rows (0 without matrix flow).
+    pub res_m: f64,
     pub factor_s: f64,
     pub newly_wet: usize,
-    /// Scaled residual norms (u, p_f) at every Newton iterate of the accepted attempt.
-    pub residual_history: Vec<[f64; 2]>,
+    /// Scaled residual norms (u, p_f, p_m) at every Newton iterate of the accepted attempt.
+    pub residual_history: Vec<[f64; 3]>,
 }
 
 /// Why Newton stopped without converging.
@@ -100,13 +102,15 @@ pub struct NewtonFailure {
     pub reason: String,
     pub res_u: f64,
     pub res_p: f64,
+    pub res_m: f64,
 }
 
 struct NewtonResult {
     iterations: usize,
-    history: Vec<[f64; 2]>,
+    history: Vec<[f64; 3]>,
     res_u: f64,
     res_p: f64,
+    res_m: f64,
     factor_s: f64,
 }
 
@@ -134,6 +138,11 @@ pub struct Simulation {
     /// mass balance.
     pub initial_volume: f64,
     pub leaked: f64,
+    /// Fluid moved from the fractures into the matrix by coupled leak-off (m²).
+    pub leaked_coupled: f64,
+    /// Cumulative fluid entering the matrix through drained boundaries (m²; negative = outflow).
+    pub boundary_inflow: f64,
+    step_boundary_inflow: f64,
     /// Position of the damage front (distance from the injection point) at `t`.
     pub front: f64,
     scale_col: Vec<f64>,
@@ -187,6 +196,9 @@ impl Simulation {
             injected: 0.0,
             initial_volume: 0.0,
             leaked: 0.0,
+            leaked_coupled: 0.0,
+            boundary_inflow: 0.0,
+            step_boundary_inflow: 0.0,
             front: 0.0,
             scale_col,
             row_scale: vec![1.0; n],
@@ -232,27 +244,36 @@ impl Simulation {
             .fold(0.0, f64::max)
     }
 
-    /// Scaled residual norms: max |R_u| / F_ref and Σ |R_pf| / Q_ref.
-    fn norms(&self, r: &[f64]) -> (f64, f64) {
-        let (mut ru, mut rp) = (0.0f64, 0.0f64);
+    /// Scaled residual norms: max |R_u| / F_ref, Σ |R_pf| / Q_ref and Σ |R_pm| / Q_m.
+    fn norms(&self, r: &[f64]) -> (f64, f64, f64) {
+        let (mut ru, mut rp, mut rm) = (0.0f64, 0.0f64, 0.0f64);
         for (d, f) in self.model.dofs.dof_field.iter().enumerate() {
             match f {
                 Field::U => ru = ru.max(r[d].abs()),
                 Field::Pf => rp += r[d].abs(),
+                Field::Pm => rm += r[d].abs(),
             }
         }
-        (ru / self.model.scales.force, rp / self.model.scales.q)
+        (
+            ru / self.model.scales.force,
+            rp / self.model.scales.q,
+            rm / self.model.scales.q_m,
+        )
     }
 
     fn merit(&self, r: &[f64]) -> f64 {
-        let (sf, sq) = (self.model.scales.force, self.model.scales.q);
+        let sc = &self.model.scales;
         self.model
             .dofs
             .dof_field
             .iter()
             .enumerate()
             .map(|(d, f)| {
-                let v = if *f == Field::U { r[d] / sf } else { r[d] / sq };
+                let v = match f {
+                    Field::U => r[d] / sc.force,
+                    Field::Pf => r[d] / sc.q,
+                    Field::Pm => r[d] / sc.q_m,
+                };
                 v * v
             })
             .sum()
@@ -303,6 +324,7 @@ impl Simulation {
         let mut dx = vec![0.0; n];
         let mut last_dx = f64::INFINITY;
         let mut floor_p = 0.0;
+        let mut floor_m = 0.0;
         let mut bad_dirs = 0;
         let mut last_alpha = 1.0;
         let mut prev_pattern: Vec<u8> = Vec::new();
@@ -319,8 +341,8 @@ impl Simulation {
             let secant = it > 0 && (pattern != prev_pattern || last_alpha < 1.0);
             prev_pattern = pattern;
             self.assemble_at(x, &x_old, t, dt, secant, true);
-            let (ru, rp) = self.norms(&self.assembler.residual);
-            history.push([ru, rp]);
+            let (ru, rp, rm) = self.norms(&self.assembler.residual);
+            history.push([ru, rp, rm]);
             if self.debug {
                 eprintln!("    newton t={t:.5e} dt={dt:.3e} it={it} |R_u|={ru:.3e} |R_p|={rp:.3e}");
                 if let Some(law) = self.model.law {
@@ -345,11 +367,12 @@ impl Simulation {
                     self.debug_flags = Some(flags);
                 }
             }
-            if !ru.is_finite() || !rp.is_finite() {
+            if !ru.is_finite() || !rp.is_finite() || !rm.is_finite() {
                 return Err(NewtonFailure {
                     reason: "non-finite residual".into(),
                     res_u: ru,
                     res_p: rp,
+                    res_m: rm,
                 });
             }
             // Converged, or stagnating at round-off: the last correction was negligible and the
@@ -357,14 +380,19 @@ impl Simulation {
             // closed below round-off of their largest terms (a conductance times the pressure
             // scale: huge for an inviscid fluid), estimated from the last row scaling.
             let tol_p = self.settings.tol_p.max(floor_p);
-            let stalled =
-                it > 0 && last_dx <= 1e-10 && ru <= 1e3 * self.settings.tol_u && rp <= 1e3 * tol_p;
-            if (ru <= self.settings.tol_u && rp <= tol_p) || stalled {
+            let tol_m = self.settings.tol_p.max(floor_m);
+            let stalled = it > 0
+                && last_dx <= 1e-10
+                && ru <= 1e3 * self.settings.tol_u
+                && rp <= 1e3 * tol_p
+                && rm <= 1e3 * tol_m;
+            if (ru <= self.settings.tol_u && rp <= tol_p && rm <= tol_m) || stalled {
                 return Ok(NewtonResult {
                     iterations: it,
                     history,
                     res_u: ru,
                     res_p: rp,
+                    res_m: rm,
                     factor_s,
                 });
             }
@@ -373,6 +401,7 @@ impl Simulation {
                     reason: format!("no convergence in {it} Newton iterations"),
                     res_u: ru,
                     res_p: rp,
+                    res_m: rm,
                 });
             }
             it += 1;
@@ -388,12 +417,16 @@ impl Simulation {
                 }
             }
             floor_p = 0.0;
+            floor_m = 0.0;
             for (i, f) in self.model.dofs.dof_field.iter().enumerate() {
-                if *f == Field::Pf {
-                    floor_p += 64.0 * f64::EPSILON * self.row_scale[i];
+                match f {
+                    Field::Pf => floor_p += 64.0 * f64::EPSILON * self.row_scale[i],
+                    Field::Pm => floor_m += 64.0 * f64::EPSILON * self.row_scale[i],
+                    Field::U => {}
                 }
             }
             floor_p /= self.model.scales.q;
+            floor_m /= self.model.scales.q_m;
             for s in self.row_scale.iter_mut() {
                 *s = if *s > 0.0 { 1.0 / *s } else { 1.0 };
             }
@@ -418,6 +451,7 @@ impl Simulation {
                     reason: e.to_string(),
                     res_u: ru,
                     res_p: rp,
+                    res_m: rm,
                 });
             }
             for i in 0..n {
@@ -429,6 +463,7 @@ impl Simulation {
                     reason: e.to_string(),
                     res_u: ru,
                     res_p: rp,
+                    res_m: rm,
                 });
             }
             self.timing.solve_s += ts.elapsed().as_secs_f64();
@@ -471,6 +506,7 @@ impl Simulation {
                             reason: "line search found no descent".into(),
                             res_u: ru,
                             res_p: rp,
+                            res_m: rm,
                         });
                     }
                     alpha = 1.0 / 128.0;
@@ -564,8 +600,12 @@ impl Simulation {
                 ),
                 res_u: r.res_u,
                 res_p: r.res_p,
+                res_m: r.res_m,
             });
         }
+        // fluid entering the matrix through drained boundaries during the step (the residual of
+        // the prescribed p_m rows at the converged state is the inflow they need)
+        self.step_boundary_inflow = self.assembler.fixed_sum(&self.model.dofs, Field::Pm) * dt;
         self.commit(x, dmg, dt);
         Ok(StepReport {
             t,
@@ -574,6 +614,7 @@ impl Simulation {
             cuts: 0,
             res_u: r.res_u,
             res_p: r.res_p,
+            res_m: r.res_m,
             factor_s: r.factor_s,
             newly_wet,
             residual_history: r.history,
@@ -582,6 +623,14 @@ impl Simulation {
 
     fn commit(&mut self, x: Vec<f64>, dmg: Vec<[f64; 3]>, dt: f64) {
         let t_new = self.t + dt;
+        self.boundary_inflow += self.step_boundary_inflow;
+        if let Some(cl) = &self.model.coupled {
+            for e in 0..self.hist.wet.len() {
+                if self.hist.wet[e] {
+                    self.leaked_coupled += cl.rate(e, &x) * dt;
+                }
+            }
+        }
         // Leak-off of the step (with the wetting state the residual used).
         if let Some(lk) = &self.model.leakoff {
             for e in 0..self.hist.wet.len() {
@@ -668,13 +717,29 @@ impl Simulation {
             .sum()
     }
 
-    /// Relative mass-balance error |injected − stored − leaked| / injected.
+    /// Change of the fluid content of the matrix since t = 0 (m²).
+    pub fn matrix_volume(&self) -> f64 {
+        self.model.matrix_content(&self.x)
+    }
+
+    /// Relative mass-balance error of all the fluid in the model:
+    /// |injected + boundary inflow − Δ(fracture) − Δ(matrix) − Carter leak-off| over the largest
+    /// of the injected volume, the boundary flow and the matrix content change.
     pub fn mass_balance_error(&self) -> f64 {
-        if self.injected <= 0.0 {
+        let dm = self.matrix_volume();
+        let reference = self
+            .injected
+            .max(self.boundary_inflow.abs())
+            .max(dm.abs());
+        if reference <= 0.0 {
             return 0.0;
         }
-        (self.injected - (self.fracture_volume() - self.initial_volume) - self.leaked).abs()
-            / self.injected
+        (self.injected + self.boundary_inflow
+            - (self.fracture_volume() - self.initial_volume)
+            - dm
+            - self.leaked)
+            .abs()
+            / reference
     }
 
     /// Advances to `t_target` (exactly), adapting dt. Calls `on_step` after every accepted step.
@@ -719,8 +784,8 @@ impl Simulation {
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
                             self.timing.total_s += t_start.elapsed().as_secs_f64();
                             return Err(format!(
-                                "step from t = {:.6e} s with dt = {:.3e} s did not converge after {} cuts: {} (residual u = {:.2e}, p_f = {:.2e})",
-                                self.t, dt, cuts - 1, f.reason, f.res_u, f.res_p
+                                "step from t = {:.6e} s with dt = {:.3e} s did not converge after {} cuts: {} (residual u = {:.2e}, p_f = {:.2e}, p_m = {:.2e})",
+                                self.t, dt, cuts - 1, f.reason, f.res_u, f.res_p, f.res_m
                             ));
                         }
                         let shrink = if f.reason.starts_with("tip advanced") {

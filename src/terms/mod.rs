@@ -16,6 +16,10 @@
 //! | point injection | p_f | — | [`injection`] |
 //! | Carter leak-off | p_f | — | [`leakoff`] |
 //! | pressure nodes not connected to an injection point | p_f | p_f | [`dry_pressure`] |
+//! | Biot coupling (pore pressure in the stress, volume change in the mass) | u, p_m | p_m, u | [`poro`] |
+//! | Biot storage, Darcy flow, boundary inflow | p_m | p_m | [`poro`] |
+//! | coupled leak-off (fracture → matrix exchange) | p_f, p_m | p_f, p_m | [`poro`] |
+//! | rigid-plate force | u | — | [`poro`] |
 
 pub mod cohesive;
 pub mod dry_pressure;
@@ -25,6 +29,7 @@ pub mod frac_storage;
 pub mod geometry;
 pub mod injection;
 pub mod leakoff;
+pub mod poro;
 pub mod stress_div;
 pub mod traction;
 

@@ -1,0 +1,194 @@
+//! The poroelastic matrix (issue #3): the undrained first step of Terzaghi, Terzaghi and Mandel
+//! against their series solutions, the fluid mass balance, probes, and bad poroelastic input.
+
+use std::path::{Path, PathBuf};
+
+use monofrac::case::Case;
+use monofrac::model::Model;
+use monofrac::solve::Simulation;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn load(case: &str, sets: &[&str]) -> Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Case::load(&root().join(case), &sets).expect("case loads")
+}
+
+/// Corner nodes of the column's left side, sorted by height: (y, p_m).
+fn column_profile(sim: &Simulation) -> Vec<(f64, f64)> {
+    let m = &sim.model;
+    let mut v: Vec<(f64, f64)> = (0..m.mesh.nodes.len())
+        .filter(|&n| m.pm_var_of_node[n] != usize::MAX && m.mesh.nodes[n][0].abs() < 1e-12)
+        .map(|n| (m.mesh.nodes[n][1], sim.x[m.pm_var_of_node[n]]))
+        .collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    v.dedup_by(|a, b| (a.0 - b.0).abs() < 1e-12);
+    v
+}
+
+/// Oscillation measure of a pressure profile: sign changes of the increment p_{i+1} − p_i along
+/// the column (increments below 1e-9 p0 count as zero), and the overshoot max p / p0 − 1.
+fn oscillation(profile: &[(f64, f64)], p0: f64) -> (usize, f64) {
+    let mut changes = 0;
+    let mut last = 0.0f64;
+    for w in profile.windows(2) {
+        let d = w[1].1 - w[0].1;
+        if d.abs() <= 1e-9 * p0 {
+            continue;
+        }
+        if last != 0.0 && d.signum() != last.signum() {
+            changes += 1;
+        }
+        last = d;
+    }
+    let pmax = profile.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+    (changes, pmax / p0 - 1.0)
+}
+
+/// The first step of Terzaghi in the undrained limit (Δt/T_c = 1e-5 with the shipped k, and
+/// 1e-9 with k lowered to 1e-19 m²): Taylor–Hood gives the undrained pressure
+/// p0 = α M σ / K_vu in the column with no spurious oscillation — a monotone profile (no sign
+/// change of the increment along the column) and no overshoot above p0.
+#[test]
+fn terzaghi_first_step_is_undrained_without_oscillation() {
+    for k in ["1e-15", "1e-19"] {
+        let case = load(
+            "cases/terzaghi.toml",
+            &[&format!("rock.permeability={k}")],
+        );
+        let p = monofrac::analytic::terzaghi::TerzaghiParams {
+            h: 10.0,
+            load: 1e6,
+            biot_alpha: 0.8,
+            biot_modulus: 10e9,
+            k_over_mu: k.parse::<f64>().unwrap() / 1e-3,
+            drained_bulk: 10e9 / (3.0 * 0.5),
+            shear: 10e9 / 2.5,
+        };
+        let tc = 100.0 / p.consolidation_coefficient();
+        let dt = 0.15;
+        assert!(dt / tc <= 1e-4, "dt/T_c = {:.2e}", dt / tc);
+        let mut sim = Simulation::new(Model::new(case).expect("model"));
+        sim.try_step(dt).expect("first step converges");
+        let prof = column_profile(&sim);
+        let p0 = p.initial_pressure();
+        let (changes, over) = oscillation(&prof, p0);
+        println!("k = {k}: dt/T_c = {:.1e}, sign changes {changes}, overshoot {over:.2e}", dt / tc);
+        assert_eq!(changes, 0, "pressure increment changes sign along the column: {prof:?}");
+        assert!(over <= 1e-9, "overshoot {over:.3e} above the undrained pressure");
+        // below the drained boundary layer the pressure is the undrained one: the layer is
+        // √(c_v Δt) ≤ 3 cm thick; one backward-Euler step spreads the drop over a few nodes
+        // (about a factor 10 per 0.1 m element), so 1 m below the top it is below 1e-4 p0
+        let interior = prof.iter().filter(|q| q.0 < 9.0);
+        for &(y, pv) in interior {
+            assert!(
+                (pv - p0).abs() <= 1e-4 * p0,
+                "k = {k}: p({y}) = {pv:.6e}, undrained {p0:.6e}"
+            );
+        }
+    }
+}
+
+/// Terzaghi and Mandel with the shipped cases (40- and 192-cell meshes, ~2 s together):
+/// the norms of `monofrac verify` within the 0.5 % target, and the mass balance closed.
+/// The errors (0.33 % and 0.44 % at worst) come from backward Euler at 5 % step growth
+/// (halving the growth halves them; refining the mesh does not change them), so the test
+/// runs exactly what the verification command runs.
+#[test]
+fn terzaghi_and_mandel_match_the_series_solutions() {
+    let out = std::env::temp_dir().join(format!("monofrac_poro_{}", std::process::id()));
+    for name in ["terzaghi", "mandel"] {
+        let v = monofrac::verify_poro::verify_poro(&root().join("cases"), name, &out, &[])
+            .unwrap_or_else(|e| panic!("{name}: {}", e.1));
+        println!("{name}: {:?}", v.max_errors);
+        for (i, e) in v.max_errors.iter().enumerate() {
+            assert!(
+                *e <= monofrac::verify_poro::TARGET,
+                "{name}: norm {i} = {:.3} %",
+                100.0 * e
+            );
+        }
+        assert!(v.mass_balance_error <= 1e-8, "{name}: {:.2e}", v.mass_balance_error);
+        if name == "mandel" {
+            // Mandel–Cryer: the centre pressure rises above its undrained value
+            let peak = v
+                .rows
+                .iter()
+                .map(|r| r.point_pressure[0])
+                .fold(f64::MIN, f64::max);
+            assert!(peak > 1.02 * v.p0_pa, "no Mandel–Cryer rise: peak {peak:.4e}");
+        }
+        // the probes the issue names are history columns
+        let (head, _) =
+            monofrac::output::history::read_history(&out.join(name).join("history.csv")).unwrap();
+        let want = if name == "terzaghi" {
+            ["p_base", "uy_top"]
+        } else {
+            ["p_center", "uy_top"]
+        };
+        for w in want {
+            assert!(head.iter().any(|h| h == w), "{name}: no column {w}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn setup_error(case: &str, sets: &[&str]) -> String {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match Case::load(&root().join(case), &sets) {
+        Err(e) => e.to_string(),
+        Ok(c) => match Model::new(c) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{case} {sets:?}: accepted"),
+        },
+    }
+}
+
+/// Bad poroelastic input: one line naming the key.
+#[test]
+fn bad_poroelastic_input_names_the_key() {
+    let cases = [
+        (vec!["rock.porosity=1.2"], "rock.porosity"),
+        (vec!["rock.porosity=0"], "rock.porosity"),
+        (vec!["rock.porosity=0.3", "rock.biot_coefficient=0.2"], "rock.biot_coefficient"),
+        (vec!["rock.biot_coefficient=1.5"], "rock.biot_coefficient"),
+        (vec!["rock.permeability=-1e-15"], "rock.permeability"),
+        (vec!["rock.permeability=[1e-15, 1e-15, 2e-15]"], "rock.permeability"),
+        (vec!["rock.biot_modulus=0"], "rock.biot_modulus"),
+        (vec!["bc.3.group=nowhere"], "bc[3].group"),
+        (vec!["mesh.element_order=1"], "element_order"),
+        (vec!["probes.0.point=[5, 50]"], "probes[0]"),
+        (vec!["probes.0.field=pressure"], "probes[0].field"),
+        (vec!["loads.top_group=lid"], "loads.top_group"),
+    ];
+    for (sets, key) in cases {
+        let msg = setup_error("cases/terzaghi.toml", &sets);
+        println!("{sets:?}: {msg}");
+        assert!(msg.contains(key), "{sets:?}: message does not name {key}: {msg}");
+        assert!(msg.contains("terzaghi"), "{sets:?}: message does not name the file: {msg}");
+        assert!(!msg.contains('\n'), "{sets:?}: not one line: {msg}");
+    }
+}
+
+/// A KGD scene with an impermeable matrix keeps no p_m unknowns; switching the permeability on
+/// adds exactly one p_m per corner node of the unsplit mesh.
+#[test]
+fn matrix_pressure_only_where_the_scene_has_matrix_flow() {
+    let m = Model::new(load("cases/kgd_toughness.toml", &[])).unwrap();
+    assert_eq!(m.dofs.count(monofrac::dof::Field::Pm), 0);
+    assert!(m.poro.is_none());
+    let m = Model::new(load(
+        "cases/kgd_toughness.toml",
+        &["rock.permeability=1e-18", "rock.biot_modulus=1e10"],
+    ))
+    .unwrap();
+    let corners: std::collections::BTreeSet<usize> = (0..m.mesh.num_cells())
+        .flat_map(|t| m.mesh.cell(t)[..3].to_vec())
+        .map(|n| m.mesh.base_of[n])
+        .collect();
+    assert_eq!(m.dofs.count(monofrac::dof::Field::Pm), corners.len());
+    assert!(m.physics.terms.contains(&"biot_coupling"));
+    let _ = Path::new(".");
+}
