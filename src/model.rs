@@ -9,7 +9,7 @@
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
-use crate::case::{physics, Case, LeakoffModel, Permeability, TractionSpec};
+use crate::case::{physics, Case, LeakoffModel, NotchExposure, Permeability, TractionSpec};
 use crate::constitutive::cohesive::CohesiveLaw;
 use crate::constitutive::elastic::{
     in_situ_stress, p_wave_speed, plane_modulus, plane_strain_d, traction,
@@ -17,8 +17,12 @@ use crate::constitutive::elastic::{
 use crate::dof::{DofMap, Field};
 use crate::mesh::{Mesh, MeshOptions};
 use crate::terms::{
-    cohesive::Cohesive, dry_pressure::DryPressure, frac_flow::FractureFlow,
-    frac_pressure::FracturePressure, frac_storage::FractureStorage, injection::Injection,
+    cohesive::Cohesive,
+    dry_pressure::DryPressure,
+    frac_flow::FractureFlow,
+    frac_pressure::FracturePressure,
+    frac_storage::FractureStorage,
+    injection::Injection,
     leakoff::CarterLeakoff,
     poro::{
         BiotCoupling, CoupledLeakoff, DarcyFlow, MatrixInflow, MatrixStorage, PointForce,
@@ -319,7 +323,10 @@ impl Model {
                 ))
             })?;
             let first = g.edges.first().ok_or_else(|| {
-                cerr(format!("loads.plate_group: '{}' has no edge", lo.plate_group))
+                cerr(format!(
+                    "loads.plate_group: '{}' has no edge",
+                    lo.plate_group
+                ))
             })?;
             let nrm = outward_normal(&mesh, first);
             for e in &g.edges {
@@ -520,10 +527,18 @@ impl Model {
                 let t = traction(sigma0, g.n[k]);
                 x0[2 * n_nodes + i] = -(t[0] * g.n[k][0] + t[1] * g.n[k][1]);
             }
+            let t_start = case.time.start;
+            let l0 = case.fracture.initial_length;
             for e in 0..ne {
                 if hist0.wet[e] {
                     for &p in &geo.elems[e].pnodes {
-                        hist0.t_wet[p] = 0.0;
+                        hist0.t_wet[p] = match case.leakoff.notch_exposure {
+                            NotchExposure::Start => t_start,
+                            NotchExposure::SelfSimilar => {
+                                t_start * (dist_inj[p] / l0).clamp(0.0, 1.0).powi(2)
+                            }
+                        };
+                        hist0.t_leak[p] = t_start;
                     }
                 }
             }
@@ -537,13 +552,17 @@ impl Model {
         let nreg = mesh.regions.len().max(1);
         let mut region_keys: Vec<Option<&crate::case::RegionMaterial>> = vec![None; nreg];
         for (i, rm) in case.regions.iter().enumerate() {
-            let r = mesh.regions.iter().position(|n| *n == rm.name).ok_or_else(|| {
-                cerr(format!(
+            let r = mesh
+                .regions
+                .iter()
+                .position(|n| *n == rm.name)
+                .ok_or_else(|| {
+                    cerr(format!(
                     "regions[{i}].name = \"{}\": no such physical surface in the mesh (have: {})",
                     rm.name,
                     mesh.regions.join(", ")
                 ))
-            })?;
+                })?;
             region_keys[r] = Some(rm);
         }
         let d_regions: Vec<[[f64; 3]; 3]> = region_keys
@@ -560,8 +579,12 @@ impl Model {
         let mut poro_materials = Vec::new();
         if has_pm {
             for (r, rk) in region_keys.iter().enumerate() {
-                let e = rk.and_then(|r| r.youngs_modulus).unwrap_or(rock.youngs_modulus);
-                let nu = rk.and_then(|r| r.poisson_ratio).unwrap_or(rock.poisson_ratio);
+                let e = rk
+                    .and_then(|r| r.youngs_modulus)
+                    .unwrap_or(rock.youngs_modulus);
+                let nu = rk
+                    .and_then(|r| r.poisson_ratio)
+                    .unwrap_or(rock.poisson_ratio);
                 let k_dry = e / (3.0 * (1.0 - 2.0 * nu));
                 let alpha = rk
                     .and_then(|r| r.biot_coefficient)
@@ -681,6 +704,7 @@ impl Model {
                 let lk = CarterLeakoff {
                     geo: geo.clone(),
                     coefficient: case.leakoff.carter_coefficient,
+                    closure_aperture: case.leakoff.closure_aperture.unwrap_or(w_res),
                 };
                 terms.push(Box::new(lk.clone()));
                 leakoff = Some(lk);

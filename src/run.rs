@@ -216,11 +216,7 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>) -> Vec<f64> {
             rep.map_or(0.0, |r| r.res_m),
         ]);
     }
-    v.extend(
-        m.probes
-            .iter()
-            .map(|p| crate::probes::value(m, &sim.x, p)),
-    );
+    v.extend(m.probes.iter().map(|p| crate::probes::value(m, &sim.x, p)));
     v
 }
 
@@ -293,7 +289,8 @@ pub fn run_loaded(
         stops.extend(v.times.iter().copied());
     }
     stops.push(t_end);
-    stops.retain(|&t| t > 0.0 && t <= t_end * (1.0 + 1e-12));
+    let t_start = case.time.start;
+    stops.retain(|&t| t > t_start && t <= t_end * (1.0 + 1e-12));
     stops.sort_by(|a, b| a.total_cmp(b));
     stops.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * t_end);
     let tty = std::io::stderr().is_terminal() && !opts.quiet;
@@ -312,7 +309,7 @@ pub fn run_loaded(
     let mut pz_max = 0usize;
     let mut write_err: Option<RunError> = None;
     let mut failure: Option<String> = None;
-    let mut last_field_t = 0.0;
+    let mut last_field_t = sim.t;
     for &stop in &stops {
         let res = {
             let mut on_step = |s: &Simulation, rep: &StepReport| {

@@ -47,9 +47,14 @@ pub fn kgd_params(case: &Case) -> Result<KgdParams, String> {
     ))
 }
 
-/// Analytic (ℓ, w0, p0) at time t for `solution`.
-pub fn reference(solution: &str, p: &KgdParams, t: f64) -> Result<[f64; 3], String> {
+/// Analytic (ℓ, w0, p0) at time t for `solution` (`c_prime` = 2 C_L for the leak-off vertices).
+pub fn reference(solution: &str, p: &KgdParams, c_prime: f64, t: f64) -> Result<[f64; 3], String> {
     match solution {
+        "kgd_leakoff_toughness" => Ok([
+            p.leakoff_dominated_half_length(c_prime, t),
+            p.kt_vertex_inlet_opening(c_prime, t),
+            p.kt_vertex_net_pressure(c_prime, t),
+        ]),
         "kgd_toughness" => Ok([
             p.k_vertex_half_length(t),
             p.k_vertex_inlet_opening(t),
@@ -80,13 +85,13 @@ pub fn compare(case: &Case, snaps: &[Snapshot]) -> Result<Vec<VerifyRow>, String
         // length: the LEFM-equivalent length in the toughness regime (uniform pressure, elliptic
         // opening); the cohesive tip in the viscosity regime, whose process zone is a small
         // fraction of the length (see crate::metrics)
-        let len = if v.solution == "kgd_toughness" {
+        let len = if v.solution == "kgd_toughness" || v.solution == "kgd_leakoff_toughness" {
             s.metrics.equivalent_length_m
         } else {
             s.metrics.tip_length_m
         };
         let num = [len, s.metrics.inlet_aperture_m, s.metrics.net_pressure_pa];
-        let ana = reference(&v.solution, &p, t)?;
+        let ana = reference(&v.solution, &p, 2.0 * case.leakoff.carter_coefficient, t)?;
         let err = [0, 1, 2].map(|i| (num[i] - ana[i]).abs() / ana[i].abs());
         rows.push(VerifyRow {
             time_s: t,
@@ -109,10 +114,10 @@ pub fn profile_figure(case: &Case, snaps: &[Snapshot], path: &Path) -> Result<()
     let mut spec = PlotSpec::new(
         format!(
             "Aperture: computed (lines) and {} (dashed)",
-            if v.solution == "kgd_toughness" {
-                "K vertex"
-            } else {
-                "M vertex"
+            match v.solution.as_str() {
+                "kgd_toughness" => "K vertex",
+                "kgd_leakoff_toughness" => "K~ vertex",
+                _ => "M vertex",
             }
         ),
         "distance from the injection point (m)",
@@ -132,6 +137,8 @@ pub fn profile_figure(case: &Case, snaps: &[Snapshot], path: &Path) -> Result<()
                 let x = xmax * i as f64 / 400.0;
                 let w = if v.solution == "kgd_toughness" {
                     p.k_vertex_opening(x, t)
+                } else if v.solution == "kgd_leakoff_toughness" {
+                    p.kt_vertex_opening(2.0 * case.leakoff.carter_coefficient, x, t)
                 } else {
                     p.m_vertex_opening(x, t)
                 };
@@ -188,6 +195,7 @@ pub fn verify_command(
         "kgd" => vec!["kgd_toughness", "kgd_viscosity"],
         "kgd-toughness" | "kgd_toughness" => vec!["kgd_toughness"],
         "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
+        "kgd-leakoff" | "kgd_leakoff" => vec!["kgd_leakoff"],
         "terzaghi" | "mandel" | "poro" => {
             let names: Vec<&str> = if which == "poro" {
                 vec!["terzaghi", "mandel"]
@@ -212,7 +220,7 @@ pub fn verify_command(
             return Err((
                 2,
                 format!(
-                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-viscosity, terzaghi, mandel, poro)"
+                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-viscosity, kgd-leakoff, terzaghi, mandel, poro)"
                 ),
             ));
         }
@@ -255,7 +263,7 @@ pub fn verify_command(
             if case
                 .verify
                 .as_ref()
-                .is_some_and(|v| v.solution == "kgd_toughness")
+                .is_some_and(|v| v.solution.contains("toughness"))
             {
                 "LEFM-equivalent half-length 4V/(pi w0) (history column equivalent_length_m)"
             } else {

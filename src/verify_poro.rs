@@ -133,9 +133,11 @@ pub fn verify_poro(
     let (reference, prof_pts, top_pt): (Reference, Vec<[f64; 2]>, [f64; 2]) =
         match solution.as_str() {
             "terzaghi" => {
-                let load =
-                    param(case.loads.top_traction_compressive, "loads.top_traction_compressive")
-                        .map_err(fail)?;
+                let load = param(
+                    case.loads.top_traction_compressive,
+                    "loads.top_traction_compressive",
+                )
+                .map_err(fail)?;
                 let h = bb[3] - bb[1];
                 let xm = 0.5 * (bb[0] + bb[2]);
                 let p = TerzaghiParams {
@@ -185,7 +187,11 @@ pub fn verify_poro(
         point: top_pt,
         field: "uy".into(),
     });
-    let times = case.verify.as_ref().map(|v| v.times.clone()).unwrap_or_default();
+    let times = case
+        .verify
+        .as_ref()
+        .map(|v| v.times.clone())
+        .unwrap_or_default();
     let p_init = case.pore_pressure.initial;
     let dir = out.join(name);
     let res = run_loaded(
@@ -241,7 +247,14 @@ pub fn verify_poro(
         }
         // point pressure: Terzaghi base (first profile point), Mandel centre (first point)
         let ph = col("verify_p_00")?[row] - p_init;
-        let pa = reference.pressure(if solution == "terzaghi" { prof_pts[0][1] } else { 0.0 }, t);
+        let pa = reference.pressure(
+            if solution == "terzaghi" {
+                prof_pts[0][1]
+            } else {
+                0.0
+            },
+            t,
+        );
         let uh = col("verify_uy_top")?[row];
         let ua = reference.top_displacement(t);
         rows.push(PoroRow {
@@ -251,11 +264,8 @@ pub fn verify_poro(
             point_pressure: [ph, pa, (ph - pa).abs() / p0],
             displacement: [uh, ua, (uh - ua).abs() / ua.abs()],
         });
-        fig.series.push(Series::new(
-            format!("t = {t} s"),
-            num,
-            SeriesStyle::Line,
-        ));
+        fig.series
+            .push(Series::new(format!("t = {t} s"), num, SeriesStyle::Line));
         fig.series.push(Series::new("", ana, SeriesStyle::Dashed));
     }
     let mut maxe = [0.0f64; 3];
@@ -265,7 +275,10 @@ pub fn verify_poro(
         maxe[2] = maxe[2].max(r.displacement[2]);
     }
     if let Err(e) = line_plot(&dir.join("profile_vs_analytic.png"), &fig) {
-        eprintln!("warning: {}: profile figure not written: {e}", dir.display());
+        eprintln!(
+            "warning: {}: profile figure not written: {e}",
+            dir.display()
+        );
     }
     let v = PoroVerification {
         solution,
@@ -320,7 +333,11 @@ pub fn report(name: &str, v: &PoroVerification) -> Vec<String> {
         v.p0_pa, v.dofs, v.steps, v.wall_time_s, v.mass_balance_error
     );
     print!("{}", table(v));
-    let names = ["pressure profile (Linf/p0)", "point pressure (/p0)", "displacement (rel)"];
+    let names = [
+        "pressure profile (Linf/p0)",
+        "point pressure (/p0)",
+        "displacement (rel)",
+    ];
     let mut failed = Vec::new();
     for i in 0..3 {
         let ok = v.max_errors[i] <= TARGET;
@@ -332,7 +349,11 @@ pub fn report(name: &str, v: &PoroVerification) -> Vec<String> {
             if ok { "PASS" } else { "FAIL" }
         );
         if !ok {
-            failed.push(format!("{name}: {} {:.3} %", names[i], 100.0 * v.max_errors[i]));
+            failed.push(format!(
+                "{name}: {} {:.3} %",
+                names[i],
+                100.0 * v.max_errors[i]
+            ));
         }
     }
     failed

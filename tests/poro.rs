@@ -54,10 +54,7 @@ fn oscillation(profile: &[(f64, f64)], p0: f64) -> (usize, f64) {
 #[test]
 fn terzaghi_first_step_is_undrained_without_oscillation() {
     for k in ["1e-15", "1e-19"] {
-        let case = load(
-            "cases/terzaghi.toml",
-            &[&format!("rock.permeability={k}")],
-        );
+        let case = load("cases/terzaghi.toml", &[&format!("rock.permeability={k}")]);
         let p = monofrac::analytic::terzaghi::TerzaghiParams {
             h: 10.0,
             load: 1e6,
@@ -75,9 +72,18 @@ fn terzaghi_first_step_is_undrained_without_oscillation() {
         let prof = column_profile(&sim);
         let p0 = p.initial_pressure();
         let (changes, over) = oscillation(&prof, p0);
-        println!("k = {k}: dt/T_c = {:.1e}, sign changes {changes}, overshoot {over:.2e}", dt / tc);
-        assert_eq!(changes, 0, "pressure increment changes sign along the column: {prof:?}");
-        assert!(over <= 1e-9, "overshoot {over:.3e} above the undrained pressure");
+        println!(
+            "k = {k}: dt/T_c = {:.1e}, sign changes {changes}, overshoot {over:.2e}",
+            dt / tc
+        );
+        assert_eq!(
+            changes, 0,
+            "pressure increment changes sign along the column: {prof:?}"
+        );
+        assert!(
+            over <= 1e-9,
+            "overshoot {over:.3e} above the undrained pressure"
+        );
         // below the drained boundary layer the pressure is the undrained one: the layer is
         // √(c_v Δt) ≤ 3 cm thick; one backward-Euler step spreads the drop over a few nodes
         // (about a factor 10 per 0.1 m element), so 1 m below the top it is below 1e-4 p0
@@ -110,7 +116,11 @@ fn terzaghi_and_mandel_match_the_series_solutions() {
                 100.0 * e
             );
         }
-        assert!(v.mass_balance_error <= 1e-8, "{name}: {:.2e}", v.mass_balance_error);
+        assert!(
+            v.mass_balance_error <= 1e-8,
+            "{name}: {:.2e}",
+            v.mass_balance_error
+        );
         if name == "mandel" {
             // Mandel–Cryer: the centre pressure rises above its undrained value
             let peak = v
@@ -118,7 +128,10 @@ fn terzaghi_and_mandel_match_the_series_solutions() {
                 .iter()
                 .map(|r| r.point_pressure[0])
                 .fold(f64::MIN, f64::max);
-            assert!(peak > 1.02 * v.p0_pa, "no Mandel–Cryer rise: peak {peak:.4e}");
+            assert!(
+                peak > 1.02 * v.p0_pa,
+                "no Mandel–Cryer rise: peak {peak:.4e}"
+            );
         }
         // the probes the issue names are history columns
         let (head, _) =
@@ -152,10 +165,16 @@ fn bad_poroelastic_input_names_the_key() {
     let cases = [
         (vec!["rock.porosity=1.2"], "rock.porosity"),
         (vec!["rock.porosity=0"], "rock.porosity"),
-        (vec!["rock.porosity=0.3", "rock.biot_coefficient=0.2"], "rock.biot_coefficient"),
+        (
+            vec!["rock.porosity=0.3", "rock.biot_coefficient=0.2"],
+            "rock.biot_coefficient",
+        ),
         (vec!["rock.biot_coefficient=1.5"], "rock.biot_coefficient"),
         (vec!["rock.permeability=-1e-15"], "rock.permeability"),
-        (vec!["rock.permeability=[1e-15, 1e-15, 2e-15]"], "rock.permeability"),
+        (
+            vec!["rock.permeability=[1e-15, 1e-15, 2e-15]"],
+            "rock.permeability",
+        ),
         (vec!["rock.biot_modulus=0"], "rock.biot_modulus"),
         (vec!["bc.3.group=nowhere"], "bc[3].group"),
         (vec!["mesh.element_order=1"], "element_order"),
@@ -166,8 +185,14 @@ fn bad_poroelastic_input_names_the_key() {
     for (sets, key) in cases {
         let msg = setup_error("cases/terzaghi.toml", &sets);
         println!("{sets:?}: {msg}");
-        assert!(msg.contains(key), "{sets:?}: message does not name {key}: {msg}");
-        assert!(msg.contains("terzaghi"), "{sets:?}: message does not name the file: {msg}");
+        assert!(
+            msg.contains(key),
+            "{sets:?}: message does not name {key}: {msg}"
+        );
+        assert!(
+            msg.contains("terzaghi"),
+            "{sets:?}: message does not name the file: {msg}"
+        );
         assert!(!msg.contains('\n'), "{sets:?}: not one line: {msg}");
     }
 }
@@ -191,4 +216,80 @@ fn matrix_pressure_only_where_the_scene_has_matrix_flow() {
     assert_eq!(m.dofs.count(monofrac::dof::Field::Pm), corners.len());
     assert!(m.physics.terms.contains(&"biot_coupling"));
     let _ = Path::new(".");
+}
+
+/// Coupled leak-off on the K-vertex scene with a permeable matrix (k = 1e-17 m², 1 s): fluid
+/// moves from the fracture into the matrix through the wetted faces, the whole-model balance
+/// (injected = Δ fracture + Δ matrix) closes to 1e-8, the matrix gains exactly what left the
+/// fracture (no drained boundary here), and p_m follows p_f at the injection point to within the
+/// exchange layer's share of the drop (λ = 100 k/(μ h): ~1 % of the net pressure; 5 % allowed).
+/// Carter leak-off works beside the poroelastic matrix too (the leaked fluid leaves the model).
+#[test]
+fn coupled_and_carter_leakoff_with_a_poroelastic_matrix() {
+    let base = [
+        "rock.permeability=1e-17",
+        "rock.biot_modulus=1e10",
+        "rock.biot_coefficient=0.8",
+        "time.end=1",
+        "time.output_times=[1]",
+        "verify.times=[1]",
+    ];
+    let mut sets: Vec<&str> = base.to_vec();
+    sets.push("leakoff.model=coupled");
+    let mut sim = Simulation::new(Model::new(load("cases/kgd_toughness.toml", &sets)).unwrap());
+    sim.advance_to(1.0, &mut |_, _| {}).expect("coupled run");
+    let mb = sim.mass_balance_error();
+    let dm = sim.matrix_volume();
+    println!(
+        "coupled: injected {:.4e}, leaked {:.4e}, matrix {dm:.4e}, balance {mb:.2e}",
+        sim.injected, sim.leaked_coupled
+    );
+    assert!(mb <= 1e-8, "mass balance {mb:.3e}");
+    assert!(
+        sim.leaked_coupled > 0.05 * sim.injected,
+        "little leak-off: {:.3e}",
+        sim.leaked_coupled
+    );
+    assert!(
+        (dm - sim.leaked_coupled).abs() <= 1e-8 * sim.injected,
+        "matrix gained {dm:.6e}, fracture lost {:.6e}",
+        sim.leaked_coupled
+    );
+    let m = &sim.model;
+    let ip = m.inj_point.as_ref().unwrap();
+    let pf = sim.x[ip.var];
+    let base_node = m.mesh.interfaces.pnode_base[ip.pnode];
+    let pm = sim.x[m.pm_var_of_node[base_node]];
+    assert!(
+        (pf - pm).abs() <= 0.05 * pf.abs(),
+        "p_f = {pf:.4e}, p_m = {pm:.4e} at the injection point"
+    );
+    // Carter beside the matrix
+    let mut sets: Vec<&str> = base.to_vec();
+    sets.extend(["leakoff.model=carter", "leakoff.carter_coefficient=1e-6"]);
+    let mut sim = Simulation::new(Model::new(load("cases/kgd_toughness.toml", &sets)).unwrap());
+    sim.advance_to(1.0, &mut |_, _| {}).expect("carter run");
+    assert!(sim.leaked > 0.0);
+    assert!(
+        sim.mass_balance_error() <= 1e-8,
+        "{:.3e}",
+        sim.mass_balance_error()
+    );
+}
+
+/// Without the storage stabilization the first undrained step of Terzaghi overshoots below the
+/// drained top (Δt < h²/(6 c_v)): the measure above detects it, so the stabilization test is not
+/// vacuous.
+#[test]
+fn terzaghi_first_step_oscillates_without_stabilization() {
+    let case = load(
+        "cases/terzaghi.toml",
+        &["solver.pressure_stabilization=false"],
+    );
+    let mut sim = Simulation::new(Model::new(case).expect("model"));
+    sim.try_step(0.15).expect("first step converges");
+    let p0 = 0.8 * 10e9 * 1e6 / 18.4e9;
+    let (changes, over) = oscillation(&column_profile(&sim), p0);
+    println!("unstabilized: sign changes {changes}, overshoot {over:.2e}");
+    assert!(changes > 0 && over > 1e-4);
 }

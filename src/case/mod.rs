@@ -312,6 +312,14 @@ pub enum LeakoffModel {
     Coupled,
 }
 
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NotchExposure {
+    #[default]
+    Start,
+    SelfSimilar,
+}
+
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Leakoff {
@@ -321,6 +329,16 @@ pub struct Leakoff {
     /// Carter coefficient C_L (m/s^0.5): q_L = 2 C_L / sqrt(t − t0) over both faces.
     #[serde(default)]
     pub carter_coefficient: f64,
+    /// Opening w_c (m) below which Carter leak-off is limited to the fluid present (smooth step
+    /// from 0 at w = 0 to 1 at w_c). Default: `fracture.residual_aperture`.
+    pub closure_aperture: Option<f64>,
+    /// Wetting history of the initial notch for Carter leak-off: `"start"` (default: wetted at
+    /// `time.start`) or `"self_similar"` (wetted as by leak-off-dominated growth up to its length,
+    /// t0(x) = time.start · (x/ℓ0)², so the run starts on the K̃/M̃ similarity solution instead
+    /// of from a dry notch whose leak-off demand 4 C_L ℓ0/√t exceeds any finite injection at
+    /// early time).
+    #[serde(default)]
+    pub notch_exposure: NotchExposure,
     /// Coupled leak-off: exchange coefficient λ (m/(Pa·s)) of q_L = λ (p_f − p_m) per unit length
     /// of wetted fracture (both faces). Default: 100 k/(μ h_f), large enough that p_m follows p_f
     /// on the wetted faces.
@@ -330,6 +348,10 @@ pub struct Leakoff {
 #[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Time {
+    /// Start time (s). Default 0. With `leakoff.notch_exposure = "self_similar"` it is the age of
+    /// the notch.
+    #[serde(default)]
+    pub start: f64,
     /// End time (s).
     pub end: f64,
     /// First step (s). Default: end / 1000.
@@ -487,14 +509,13 @@ impl Case {
     /// `[[probes]]`).
     fn validate_poro(&self, c: &mut Checker) {
         let r = &self.rock;
-        let mut mats: Vec<(String, Option<&Permeability>, Option<f64>, Option<f64>, Option<f64>)> =
-            vec![(
-                "rock".into(),
-                r.permeability.as_ref(),
-                r.biot_coefficient,
-                r.biot_modulus,
-                r.porosity,
-            )];
+        let mut mats: Vec<PoroKeys> = vec![(
+            "rock".into(),
+            r.permeability.as_ref(),
+            r.biot_coefficient,
+            r.biot_modulus,
+            r.porosity,
+        )];
         for (i, m) in self.regions.iter().enumerate() {
             mats.push((
                 format!("regions[{i}]"),
@@ -690,12 +711,24 @@ impl Case {
         if self.leakoff.model == LeakoffModel::Coupled && self.rock.permeability.is_none() {
             c.errors.push("leakoff.model = \"coupled\" needs matrix flow: set rock.permeability (m²), or use \"carter\" or \"none\"".into());
         }
+        if let Some(v) = self.leakoff.closure_aperture {
+            c.pos("leakoff.closure_aperture", v);
+        }
         if let Some(v) = self.leakoff.exchange_coefficient {
             c.pos("leakoff.exchange_coefficient", v);
         }
         self.validate_poro(&mut c);
         let t = &self.time;
         c.pos("time.end", t.end);
+        c.nonneg("time.start", t.start);
+        if t.start >= t.end {
+            c.fail("time.start", t.start, "must be before time.end");
+        }
+        if self.leakoff.notch_exposure == NotchExposure::SelfSimilar
+            && (t.start <= 0.0 || self.fracture.initial_length <= 0.0)
+        {
+            c.errors.push("leakoff.notch_exposure = \"self_similar\" needs time.start > 0 (the age of the notch) and fracture.initial_length > 0".into());
+        }
         for (k, v) in [
             ("time.dt_initial", t.dt_initial),
             ("time.dt_min", t.dt_min),
@@ -712,11 +745,11 @@ impl Case {
             c.pos("time.max_tip_advance_elements", v);
         }
         for &ot in &t.output_times {
-            if !(ot > 0.0 && ot <= t.end * (1.0 + 1e-12)) {
+            if !(ot > t.start && ot <= t.end * (1.0 + 1e-12)) {
                 c.fail(
                     "time.output_times",
                     ot,
-                    "every output time must be in (0, time.end]",
+                    "every output time must be in (time.start, time.end]",
                 );
             }
         }
@@ -795,8 +828,12 @@ impl Case {
                 ));
             }
             for &vt in &v.times {
-                if !(vt > 0.0 && vt <= t.end * (1.0 + 1e-12)) {
-                    c.fail("verify.times", vt, "every time must be in (0, time.end]");
+                if !(vt > t.start && vt <= t.end * (1.0 + 1e-12)) {
+                    c.fail(
+                        "verify.times",
+                        vt,
+                        "every time must be in (time.start, time.end]",
+                    );
                 }
             }
         }
@@ -829,6 +866,15 @@ fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
         None => msg,
     }
 }
+
+/// (table name, permeability, α, M_b, φ) of `[rock]` or one `[[regions]]` entry.
+type PoroKeys<'a> = (
+    String,
+    Option<&'a Permeability>,
+    Option<f64>,
+    Option<f64>,
+    Option<f64>,
+);
 
 #[derive(Default)]
 struct Checker {

@@ -41,7 +41,7 @@ impl Settings {
     pub fn from_model(m: &Model) -> Settings {
         let t = &m.case.time;
         let s = &m.case.solver;
-        let dt0 = t.dt_initial.unwrap_or(t.end / 200.0);
+        let dt0 = t.dt_initial.unwrap_or((t.end - t.start) / 200.0);
         Settings {
             max_iterations: s.max_newton_iterations.unwrap_or(25),
             tol_u: s.tolerance.unwrap_or(1e-8),
@@ -51,7 +51,7 @@ impl Settings {
             max_cuts: s.max_step_cuts.unwrap_or(12),
             dt_initial: dt0,
             dt_min: t.dt_min.unwrap_or(dt0 * 1e-6),
-            dt_max: t.dt_max.unwrap_or(t.end / 20.0),
+            dt_max: t.dt_max.unwrap_or((t.end - t.start) / 20.0),
             growth: t.growth.unwrap_or(1.5),
             easy_iterations: t.easy_iterations.unwrap_or(5),
             max_tip_advance: t.max_tip_advance_elements.unwrap_or(10.0),
@@ -179,6 +179,7 @@ impl Simulation {
         let hist = model.hist0.clone();
         let n = assembler.n;
         let dt = settings.dt_initial;
+        let t_start = model.case.time.start;
         let mut sim = Simulation {
             model,
             settings,
@@ -187,7 +188,7 @@ impl Simulation {
             x_prev: x.clone(),
             x,
             hist,
-            t: 0.0,
+            t: t_start,
             dt,
             dt_prev: dt,
             timing: Timing::default(),
@@ -635,7 +636,7 @@ impl Simulation {
         if let Some(lk) = &self.model.leakoff {
             for e in 0..self.hist.wet.len() {
                 if self.hist.wet[e] {
-                    let v = lk.volume(e, t_new, &self.hist.t_wet, &self.hist.t_leak);
+                    let v = lk.volume(e, t_new, &self.hist.t_wet, &self.hist.t_leak, &x);
                     self.leaked += v[0] + v[1];
                 }
             }
@@ -727,10 +728,7 @@ impl Simulation {
     /// of the injected volume, the boundary flow and the matrix content change.
     pub fn mass_balance_error(&self) -> f64 {
         let dm = self.matrix_volume();
-        let reference = self
-            .injected
-            .max(self.boundary_inflow.abs())
-            .max(dm.abs());
+        let reference = self.injected.max(self.boundary_inflow.abs()).max(dm.abs());
         if reference <= 0.0 {
             return 0.0;
         }

@@ -1,10 +1,18 @@
-//! Carter leak-off from wetted interfaces: `q_L = 2 C_L / sqrt(t − t0)` per unit fracture length
-//! (both faces), `t0` the time the point was wetted (its damage became
-//! positive, or the perforation opened it). Integrated exactly over the step:
-//! `V_L,i = A_i · 4 C_L (sqrt(t_{n+1} − t0_i) − sqrt(τ_i − t0_i))`, `τ_i` the time up to which
-//! node i's leak-off is already counted (t_n, or t0 in the first step after wetting), with `A_i` the
-//! lumped length `Σ_k W_k N_i(point k)` of the node within the element. Independent of the
-//! unknowns (its Jacobian is zero); `t0` is a history variable.
+//! Carter leak-off from wetted interfaces: `q_L = 2 C_L / sqrt(t − t0) · χ(w)` per unit fracture
+//! length (both faces), `t0` the time the point was wetted (its damage became positive, or the
+//! perforation opened it). Integrated exactly over the step:
+//! `V_L,i = A_i · 4 C_L (sqrt(t_{n+1} − t0_i) − sqrt(τ_i − t0_i)) · χ(w_i)`, `τ_i` the time up to
+//! which node i's leak-off is already counted (t_n, or t0 in the first step after wetting), with
+//! `A_i` the lumped length `Σ_k W_k N_i(point k)` of the node within the element.
+//!
+//! `χ(w)` limits the leak-off to the fluid that is there: the smooth step `3s² − 2s³`,
+//! `s = clamp(w / w_c, 0, 1)`, of the opening `w_i` at the node, with `w_c`
+//! (`leakoff.closure_aperture`) small against the apertures of the fracture. Carter's law is a
+//! demand of the rock; where the fracture is closed (w ≤ 0) no fluid is left to leak. Without
+//! the limit a strongly leaking, closed notch asks for more fluid than is pumped
+//! (4 C_L ℓ0 / √t > Q0 at early time), which only a negative stored volume (penetration) could
+//! supply, and Newton fails. The opening enters the residual, so the term has a Jacobian (in
+//! u); `t0` is a history variable.
 
 use std::sync::Arc;
 
@@ -14,13 +22,29 @@ use super::{Ctx, InterfaceGeometry, Term};
 pub struct CarterLeakoff {
     pub geo: Arc<InterfaceGeometry>,
     pub coefficient: f64,
+    /// Opening `w_c` (m) above which the leak-off is not limited.
+    pub closure_aperture: f64,
+}
+
+/// Smooth step `χ(w)` and `dχ/dw`.
+#[inline]
+fn limiter(w: f64, wc: f64) -> (f64, f64) {
+    if w <= 0.0 {
+        (0.0, 0.0)
+    } else if w >= wc {
+        (1.0, 0.0)
+    } else {
+        let s = w / wc;
+        (s * s * (3.0 - 2.0 * s), 6.0 * s * (1.0 - s) / wc)
+    }
 }
 
 impl CarterLeakoff {
-    /// Volume leaked from element `e` per end node up to `t1` since the time already accounted
-    /// for (`t_leak`), with wetting times `tw`. Summed over steps the square roots telescope, so
-    /// the total is exactly `A · 4 C_L sqrt(t − t0)` however the steps fall.
-    pub fn volume(&self, e: usize, t1: f64, tw: &[f64], t_leak: &[f64]) -> [f64; 2] {
+    /// Carter volume (before the limiter) of element `e` per end node up to `t1` since the time
+    /// already accounted for (`t_leak`), with wetting times `tw`. Summed over steps the square
+    /// roots telescope, so unlimited the total is exactly `A · 4 C_L sqrt(t − t0)` however the
+    /// steps fall.
+    fn demand(&self, e: usize, t1: f64, tw: &[f64], t_leak: &[f64]) -> [f64; 2] {
         let g = &self.geo.elems[e];
         let mut out = [0.0; 2];
         for i in 0..2 {
@@ -33,6 +57,13 @@ impl CarterLeakoff {
         }
         out
     }
+
+    /// Volume leaked from element `e` per end node during the step ending at `t1`, at state `x`.
+    pub fn volume(&self, e: usize, t1: f64, tw: &[f64], t_leak: &[f64], x: &[f64]) -> [f64; 2] {
+        let d = self.demand(e, t1, tw, t_leak);
+        // end points a, b are the Lobatto points 0 and 1
+        [0, 1].map(|i| d[i] * limiter(self.geo.jump(e, i, x)[1], self.closure_aperture).0)
+    }
 }
 
 impl Term for CarterLeakoff {
@@ -43,26 +74,33 @@ impl Term for CarterLeakoff {
         self.geo.elems.len()
     }
     fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
-        let g = &self.geo.elems[e];
-        vars.push(2 * self.geo.n_nodes + g.pnodes[0]);
-        vars.push(2 * self.geo.n_nodes + g.pnodes[1]);
-    }
-    fn has_jacobian(&self) -> bool {
-        false
+        self.geo.vars(e, true, vars);
     }
     fn is_active(&self, e: usize, ctx: &Ctx) -> bool {
         ctx.hist.wet[e]
     }
-    fn evaluate(
-        &self,
-        e: usize,
-        ctx: &Ctx,
-        _vars: &[usize],
-        r: &mut [f64],
-        _k: Option<&mut [f64]>,
-    ) {
-        let v = self.volume(e, ctx.t, ctx.t_wet, &ctx.hist.t_leak);
-        r[0] += v[0] / ctx.dt;
-        r[1] += v[1] / ctx.dt;
+    fn evaluate(&self, e: usize, ctx: &Ctx, vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>) {
+        let g = &self.geo.elems[e];
+        let npt = g.npt;
+        let m = vars.len();
+        let d = self.demand(e, ctx.t, ctx.t_wet, &ctx.hist.t_leak);
+        let mut k = k;
+        for i in 0..2 {
+            if d[i] == 0.0 {
+                continue;
+            }
+            let (chi, dchi) = limiter(self.geo.jump(e, i, ctx.x)[1], self.closure_aperture);
+            let row = 4 * npt + i;
+            r[row] += d[i] * chi / ctx.dt;
+            if let Some(k) = k.as_deref_mut() {
+                let c = d[i] * dchi / ctx.dt;
+                let n = g.n[i];
+                // w_i = n·(u⁺_i − u⁻_i) + δ_init
+                for a in 0..2 {
+                    k[row * m + 2 * i + a] += c * n[a];
+                    k[row * m + 2 * npt + 2 * i + a] -= c * n[a];
+                }
+            }
+        }
     }
 }
