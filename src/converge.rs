@@ -1,11 +1,14 @@
 //! `monofrac converge CASE`: a refinement ladder of a verification case, error against run time.
 //!
-//! Level `k` sets `mesh.refine = start + k` (every triangle split in four k times: h halves) and
-//! divides `time.dt_initial` and `time.dt_max` by 2^k (the tip-advance limit, in elements, halves
-//! the physical step with the mesh by itself). Each rung reports dofs, steps, Newton iterations,
-//! wall time and the largest relative error of (ℓ, w0, p0) over the verification times, with the
-//! observed order `log(e_{k-1}/e_k)/log 2`. Output: `converge.md`, `converge.csv`,
-//! `error_vs_time.png`.
+//! `--in both` (default): level `k` sets `mesh.refine = start + k` (every triangle split in four
+//! k times: h halves) and divides `time.dt_initial` and `time.dt_max` by 2^k and the step growth
+//! excess `time.growth − 1` by 2^k (the tip-advance limit, in elements, halves the physical step
+//! with the mesh by itself). `--in space` refines the mesh only, `--in time` the steps only.
+//! Each rung reports dofs, steps, Newton iterations, wall time and the largest error of the
+//! case's three metrics over the verification times — (ℓ, w0, p0) for KGD, the norms of
+//! [`crate::verify_poro`] for Terzaghi and Mandel — with the observed order
+//! `log(e_{k-1}/e_k)/log(s_{k-1}/s_k)`, `s` the mesh size or the step factor. Output:
+//! `converge.md`, `converge.csv`, `error_vs_time.png`.
 
 use std::path::Path;
 
@@ -14,10 +17,33 @@ use crate::output::plot::{line_plot, PlotSpec, Series, SeriesStyle};
 use crate::run::{run_loaded, RunOptions};
 use crate::verify::{compare, max_errors, METRICS};
 
+/// What a ladder refines.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Refine {
+    Both,
+    Space,
+    Time,
+}
+
+impl std::str::FromStr for Refine {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "both" => Ok(Refine::Both),
+            "space" => Ok(Refine::Space),
+            "time" => Ok(Refine::Time),
+            o => Err(format!("--in {o}: expected both, space or time")),
+        }
+    }
+}
+
 /// One rung of the ladder.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Rung {
     pub refine: usize,
+    /// Step factor 2^-k of this rung (1 when only the mesh is refined).
+    pub dt_factor: f64,
+    /// Length scale of the order: interface element length (KGD) or smallest mesh size.
     pub h_fracture_m: f64,
     pub dofs: usize,
     pub steps: usize,
@@ -27,10 +53,12 @@ pub struct Rung {
 }
 
 /// Runs the ladder and returns its rungs.
+#[allow(clippy::too_many_arguments)]
 pub fn ladder(
     case_path: &Path,
     levels: usize,
     start: usize,
+    mode: Refine,
     out: &Path,
     sets: &[String],
     quiet: bool,
@@ -45,44 +73,74 @@ pub fn ladder(
             ),
         ));
     }
+    let poro = base
+        .verify
+        .as_ref()
+        .is_some_and(|v| v.solution == "terzaghi" || v.solution == "mandel");
     let mut rungs = Vec::new();
     for k in 0..levels {
         let mut case = base.clone();
-        case.mesh.refine = start + k;
-        let f = 0.5f64.powi(k as i32);
-        let dt0 = base.time.dt_initial.unwrap_or(base.time.end / 200.0);
+        case.mesh.refine = if mode == Refine::Time {
+            base.mesh.refine
+        } else {
+            start + k
+        };
+        let f = if mode == Refine::Space {
+            1.0
+        } else {
+            0.5f64.powi(k as i32)
+        };
+        let span = base.time.end - base.time.start;
+        let dt0 = base.time.dt_initial.unwrap_or(span / 200.0);
         case.time.dt_initial = Some(dt0 * f);
-        case.time.dt_max = Some(base.time.dt_max.unwrap_or(base.time.end / 20.0) * f);
+        case.time.dt_max = Some(base.time.dt_max.unwrap_or(span / 20.0) * f);
+        if let Some(g) = base.time.growth {
+            case.time.growth = Some(1.0 + (g - 1.0) * f);
+        }
         case.validate()
             .map_err(|e| (2, format!("{}: {e}", case_path.display())))?;
         let dir = out.join(format!("level_{}", start + k));
         if !quiet {
-            eprintln!("converge: level {} (mesh.refine = {}) ...", k, start + k);
+            eprintln!(
+                "converge: level {k} (mesh.refine = {}, dt factor {f}) ...",
+                case.mesh.refine
+            );
         }
-        let res = run_loaded(
-            case.clone(),
-            case_path,
-            &dir,
-            &RunOptions {
-                quiet: true,
-                no_fields: true,
-            },
-        )
-        .map_err(|e| (e.exit_code(), e.to_string()))?;
-        let rows = compare(&case, &res.summary.snapshots).map_err(|e| (1, e))?;
-        let s = &res.summary;
+        let (errors, res) = if poro {
+            let v = crate::verify_poro::verify_poro_case(case.clone(), case_path, &dir, true)?;
+            (v.max_errors, v.run)
+        } else {
+            let res = run_loaded(
+                case.clone(),
+                case_path,
+                &dir,
+                &RunOptions {
+                    quiet: true,
+                    no_fields: true,
+                },
+            )
+            .map_err(|e| (e.exit_code(), e.to_string()))?;
+            let e = max_errors(&compare(&case, &res.summary.snapshots).map_err(|e| (1, e))?);
+            (e, res.summary)
+        };
+        let s = &res;
         let r = Rung {
-            refine: start + k,
-            h_fracture_m: s.mesh.h_fracture_m,
+            refine: case.mesh.refine,
+            dt_factor: f,
+            h_fracture_m: if s.mesh.h_fracture_m.is_finite() {
+                s.mesh.h_fracture_m
+            } else {
+                s.mesh.h_min_m
+            },
             dofs: s.dofs.total,
             steps: s.counters.steps,
             newton_iterations: s.counters.newton_iterations,
             wall_time_s: s.wall_time_s,
-            errors: max_errors(&rows),
+            errors,
         };
         if !quiet {
             eprintln!(
-                "  dofs {}  steps {}  iters {}  {:.2} s  errors ℓ {:.3} %  w0 {:.3} %  p0 {:.3} %",
+                "  dofs {}  steps {}  iters {}  {:.2} s  errors {:.3} %  {:.3} %  {:.3} %",
                 r.dofs,
                 r.steps,
                 r.newton_iterations,
@@ -97,14 +155,21 @@ pub fn ladder(
     Ok(rungs)
 }
 
-/// Observed order between consecutive rungs for metric `i` (h halves per rung).
+/// Observed order between consecutive rungs for metric `i`, in the mesh size (space, both) or in
+/// the step factor (time).
 pub fn observed_order(rungs: &[Rung], k: usize, i: usize) -> Option<f64> {
     if k == 0 {
         return None;
     }
     let (a, b) = (rungs[k - 1].errors[i], rungs[k].errors[i]);
-    if a > 0.0 && b > 0.0 {
-        Some((a / b).ln() / (rungs[k - 1].h_fracture_m / rungs[k].h_fracture_m).ln())
+    let (r0, r1) = (&rungs[k - 1], &rungs[k]);
+    let ratio = if r0.refine == r1.refine {
+        r0.dt_factor / r1.dt_factor
+    } else {
+        r0.h_fracture_m / r1.h_fracture_m
+    };
+    if a > 0.0 && b > 0.0 && ratio > 1.0 {
+        Some((a / b).ln() / ratio.ln())
     } else {
         None
     }
@@ -113,13 +178,14 @@ pub fn observed_order(rungs: &[Rung], k: usize, i: usize) -> Option<f64> {
 /// Markdown table of a ladder.
 pub fn table(rungs: &[Rung]) -> String {
     let mut s = String::from(
-        "| refine | h (m) | dofs | steps | Newton it. | wall (s) | err ℓ | order | err w0 | order | err p0 | order |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| refine | dt factor | h (m) | dofs | steps | Newton it. | wall (s) | err 1 | order | err 2 | order | err 3 | order |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, r) in rungs.iter().enumerate() {
         let o = |i| observed_order(rungs, k, i).map_or("—".to_string(), |v| format!("{v:.2}"));
         s += &format!(
-            "| {} | {:.4} | {} | {} | {} | {:.2} | {:.3} % | {} | {:.3} % | {} | {:.3} % | {} |\n",
+            "| {} | {} | {:.4} | {} | {} | {} | {:.2} | {:.3} % | {} | {:.3} % | {} | {:.3} % | {} |\n",
             r.refine,
+            r.dt_factor,
             r.h_fracture_m,
             r.dofs,
             r.steps,
@@ -141,6 +207,7 @@ pub fn converge_command(
     case: &Path,
     levels: usize,
     start: usize,
+    mode: Refine,
     out: &Path,
     sets: &[String],
 ) -> Result<(), (i32, String)> {
@@ -148,16 +215,35 @@ pub fn converge_command(
         return Err((2, "--levels must be at least 2".into()));
     }
     std::fs::create_dir_all(out).map_err(|e| (4, format!("{}: {e}", out.display())))?;
-    let rungs = ladder(case, levels, start, out, sets, false)?;
-    let t = table(&rungs);
+    let rungs = ladder(case, levels, start, mode, out, sets, false)?;
+    let poro = Case::load(case, sets)
+        .ok()
+        .and_then(|c| c.verify)
+        .is_some_and(|v| v.solution == "terzaghi" || v.solution == "mandel");
+    let names: [&str; 3] = if poro {
+        crate::verify_poro::NORMS
+    } else {
+        METRICS
+    };
+    let mut t = format!(
+        "errors: 1 = {}, 2 = {}, 3 = {}\n\n",
+        names[0], names[1], names[2]
+    );
+    t += &table(&rungs);
     println!("{t}");
     let io = |e: std::io::Error| (4, format!("{}: {e}", out.display()));
     std::fs::write(out.join("converge.md"), &t).map_err(io)?;
-    let mut csv = String::from("refine,h_fracture_m,dofs,steps,newton_iterations,wall_time_s,err_half_length,err_inlet_aperture,err_inlet_net_pressure\n");
+    let mut csv = format!(
+        "refine,dt_factor,h_m,dofs,steps,newton_iterations,wall_time_s,err_{},err_{},err_{}\n",
+        names[0].split(' ').next().unwrap_or("1"),
+        names[1].split(' ').next().unwrap_or("2"),
+        names[2].split(' ').next().unwrap_or("3")
+    );
     for r in &rungs {
         csv += &format!(
-            "{},{:.6e},{},{},{},{:.4},{:.6e},{:.6e},{:.6e}\n",
+            "{},{},{:.6e},{},{},{},{:.4},{:.6e},{:.6e},{:.6e}\n",
             r.refine,
+            r.dt_factor,
             r.h_fracture_m,
             r.dofs,
             r.steps,
@@ -176,7 +262,7 @@ pub fn converge_command(
     );
     spec.log_x = true;
     spec.log_y = true;
-    for (i, name) in METRICS.iter().enumerate() {
+    for (i, name) in names.iter().enumerate() {
         spec.series.push(Series::new(
             *name,
             rungs.iter().map(|r| (r.wall_time_s, r.errors[i])).collect(),

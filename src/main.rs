@@ -37,7 +37,8 @@ enum Cmd {
     },
     /// Compare shipped verification cases with their analytic solutions.
     Verify {
-        /// Which: kgd (both vertices), kgd-toughness, kgd-viscosity.
+        /// Which: kgd (both vertices), kgd-toughness, kgd-viscosity, kgd-leakoff, terzaghi,
+        /// mandel, poro (terzaghi and mandel).
         which: String,
         /// Folder holding the cases (default: cases/).
         #[arg(long, default_value = "cases")]
@@ -58,6 +59,9 @@ enum Cmd {
         /// Refinement level of the first rung.
         #[arg(long, default_value_t = 0)]
         start: usize,
+        /// What each rung refines: both (mesh and steps), space, or time.
+        #[arg(long = "in", default_value = "both")]
+        refine: monofrac::converge::Refine,
         /// Output folder (default: out/converge/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -93,15 +97,26 @@ fn main() -> ExitCode {
             ) {
                 Ok(r) => {
                     let s = &r.summary;
+                    let what = if s.dofs.p_f > 0 {
+                        format!(
+                            "half-length {:.4} m, inlet net pressure {:.4} MPa",
+                            s.final_metrics.half_length_m,
+                            s.final_metrics.net_pressure_pa * 1e-6
+                        )
+                    } else {
+                        s.probes
+                            .iter()
+                            .map(|(k, v)| format!("{k} = {v:.6e}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    };
                     println!(
-                        "{}: {} steps, {} Newton iterations, {} factorizations, {:.2} s; half-length {:.4} m, inlet net pressure {:.4} MPa, mass balance {:.1e}; output in {}",
+                        "{}: {} steps, {} Newton iterations, {} factorizations, {:.2} s; {what}; mass balance {:.1e}; output in {}",
                         s.case,
                         s.counters.steps,
                         s.counters.newton_iterations,
                         s.counters.factorizations,
                         s.wall_time_s,
-                        s.final_metrics.half_length_m,
-                        s.final_metrics.net_pressure_pa * 1e-6,
                         s.mass_balance_error,
                         r.out_dir.display()
                     );
@@ -120,11 +135,12 @@ fn main() -> ExitCode {
             case,
             levels,
             start,
+            refine,
             out,
             sets,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out/converge").join(stem(&case)));
-            monofrac::converge::converge_command(&case, levels, start, &out, &sets)
+            monofrac::converge::converge_command(&case, levels, start, refine, &out, &sets)
         }
     };
     match res {

@@ -114,6 +114,8 @@ pub struct Model {
     /// p_m variable of each mesh node (`usize::MAX` at mid-side nodes or without matrix flow).
     pub pm_var_of_node: Vec<usize>,
     pub coupled: Option<Arc<CoupledLeakoff>>,
+    /// Total prescribed inflow into the matrix through `bc[].inflow` (m²/s).
+    pub matrix_inflow_rate: f64,
     /// Point probes, located in the mesh.
     pub probes: Vec<crate::probes::Located>,
     pub warnings: Vec<String>,
@@ -632,6 +634,7 @@ impl Model {
         let mut terms: Vec<Box<dyn Term>> =
             vec![Box::new(StressDivergence::new(&mesh, &d_regions, sigma0))];
         let mut poro = None;
+        let mut matrix_inflow_rate = 0.0;
         if has_pm {
             let p0v = |v: usize| {
                 // initial value of a p_m variable (prescribed or hydrostatic)
@@ -649,6 +652,7 @@ impl Model {
             terms.push(Box::new(BiotCoupling(pe.clone())));
             terms.push(Box::new(MatrixStorage(pe.clone())));
             terms.push(Box::new(DarcyFlow(pe.clone())));
+            matrix_inflow_rate = inflow_edges.iter().map(|e| e.1[0] + e.1[1]).sum();
             if !inflow_edges.is_empty() {
                 terms.push(Box::new(MatrixInflow {
                     edges: inflow_edges,
@@ -815,6 +819,7 @@ impl Model {
             d_regions,
             pm_var_of_node,
             coupled,
+            matrix_inflow_rate,
             probes: Vec::new(),
             warnings,
         };

@@ -51,6 +51,9 @@ pub struct PoroVerification {
     pub wall_time_s: f64,
     pub dofs: usize,
     pub mass_balance_error: f64,
+    /// Summary of the run.
+    #[serde(skip)]
+    pub run: crate::run::Summary,
 }
 
 fn param<T>(v: Option<T>, key: &str) -> Result<T, String> {
@@ -91,7 +94,7 @@ impl Reference {
     }
 }
 
-/// Runs the case `name` of `cases` and compares it with its reference.
+/// Runs the case `name` of `cases` and compares it with its reference (output in `out/name`).
 pub fn verify_poro(
     cases: &Path,
     name: &str,
@@ -99,7 +102,17 @@ pub fn verify_poro(
     sets: &[String],
 ) -> Result<PoroVerification, (i32, String)> {
     let path = cases.join(format!("{name}.toml"));
-    let mut case = Case::load(&path, sets).map_err(|e| (2, e.to_string()))?;
+    let case = Case::load(&path, sets).map_err(|e| (2, e.to_string()))?;
+    verify_poro_case(case, &path, &out.join(name), false)
+}
+
+/// Runs an already loaded poroelastic case into `dir` and compares it with its reference.
+pub fn verify_poro_case(
+    mut case: Case,
+    path: &Path,
+    dir: &Path,
+    no_fields: bool,
+) -> Result<PoroVerification, (i32, String)> {
     let fail = |m: String| (2, format!("{}: {m}", path.display()));
     let solution = case
         .verify
@@ -193,14 +206,13 @@ pub fn verify_poro(
         .map(|v| v.times.clone())
         .unwrap_or_default();
     let p_init = case.pore_pressure.initial;
-    let dir = out.join(name);
     let res = run_loaded(
         case.clone(),
-        &path,
-        &dir,
+        path,
+        dir,
         &RunOptions {
-            quiet: false,
-            no_fields: false,
+            quiet: no_fields,
+            no_fields,
         },
     )
     .map_err(|e| (e.exit_code(), e.to_string()))?;
@@ -289,6 +301,7 @@ pub fn verify_poro(
         wall_time_s: res.summary.wall_time_s,
         dofs: res.summary.dofs.total,
         mass_balance_error: res.summary.mass_balance_error,
+        run: res.summary.clone(),
     };
     let t = table(&v);
     std::fs::write(dir.join("verification.md"), &t)
@@ -325,6 +338,13 @@ pub fn table(v: &PoroVerification) -> String {
     }
     s
 }
+
+/// Names of the three norms.
+pub const NORMS: [&str; 3] = [
+    "pressure profile (Linf/p0)",
+    "point pressure (/p0)",
+    "displacement (rel)",
+];
 
 /// Prints the result and returns the misses.
 pub fn report(name: &str, v: &PoroVerification) -> Vec<String> {

@@ -28,6 +28,21 @@ fn column_profile(sim: &Simulation) -> Vec<(f64, f64)> {
     v
 }
 
+/// The analytic parameters of the Terzaghi case (column height 10 m).
+fn terzaghi_params(case: &Case) -> monofrac::analytic::terzaghi::TerzaghiParams {
+    let r = &case.rock;
+    let perm = r.permeability.as_ref().unwrap().tensor()[0];
+    monofrac::analytic::terzaghi::TerzaghiParams {
+        h: 10.0,
+        load: case.loads.top_traction_compressive.unwrap(),
+        biot_alpha: r.biot_coefficient.unwrap(),
+        biot_modulus: r.biot_modulus.unwrap(),
+        k_over_mu: perm / case.fluid.viscosity,
+        drained_bulk: r.youngs_modulus / (3.0 * (1.0 - 2.0 * r.poisson_ratio)),
+        shear: r.youngs_modulus / (2.0 * (1.0 + r.poisson_ratio)),
+    }
+}
+
 /// Oscillation measure of a pressure profile: sign changes of the increment p_{i+1} − p_i along
 /// the column (increments below 1e-9 p0 count as zero), and the overshoot max p / p0 − 1.
 fn oscillation(profile: &[(f64, f64)], p0: f64) -> (usize, f64) {
@@ -55,17 +70,9 @@ fn oscillation(profile: &[(f64, f64)], p0: f64) -> (usize, f64) {
 fn terzaghi_first_step_is_undrained_without_oscillation() {
     for k in ["1e-15", "1e-19"] {
         let case = load("cases/terzaghi.toml", &[&format!("rock.permeability={k}")]);
-        let p = monofrac::analytic::terzaghi::TerzaghiParams {
-            h: 10.0,
-            load: 1e6,
-            biot_alpha: 0.8,
-            biot_modulus: 10e9,
-            k_over_mu: k.parse::<f64>().unwrap() / 1e-3,
-            drained_bulk: 10e9 / (3.0 * 0.5),
-            shear: 10e9 / 2.5,
-        };
+        let p = terzaghi_params(&case);
         let tc = 100.0 / p.consolidation_coefficient();
-        let dt = 0.15;
+        let dt = case.time.dt_initial.unwrap();
         assert!(dt / tc <= 1e-4, "dt/T_c = {:.2e}", dt / tc);
         let mut sim = Simulation::new(Model::new(case).expect("model"));
         sim.try_step(dt).expect("first step converges");
@@ -99,7 +106,7 @@ fn terzaghi_first_step_is_undrained_without_oscillation() {
 
 /// Terzaghi and Mandel with the shipped cases (40- and 192-cell meshes, ~2 s together):
 /// the norms of `monofrac verify` within the 0.5 % target, and the mass balance closed.
-/// The errors (0.33 % and 0.44 % at worst) come from backward Euler at 5 % step growth
+/// The errors (0.35 % and 0.44 % at worst) come from backward Euler at 5 % step growth
 /// (halving the growth halves them; refining the mesh does not change them), so the test
 /// runs exactly what the verification command runs.
 #[test]
@@ -286,10 +293,71 @@ fn terzaghi_first_step_oscillates_without_stabilization() {
         "cases/terzaghi.toml",
         &["solver.pressure_stabilization=false"],
     );
+    let p0 = terzaghi_params(&case).initial_pressure();
+    let dt = case.time.dt_initial.unwrap();
     let mut sim = Simulation::new(Model::new(case).expect("model"));
-    sim.try_step(0.15).expect("first step converges");
-    let p0 = 0.8 * 10e9 * 1e6 / 18.4e9;
+    sim.try_step(dt).expect("first step converges");
     let (changes, over) = oscillation(&column_profile(&sim), p0);
     println!("unstabilized: sign changes {changes}, overshoot {over:.2e}");
     assert!(changes > 0 && over > 1e-4);
+}
+
+/// A prescribed inflow through the base of the Terzaghi column (drained top, no load) with
+/// gravity: the balance counts the fluid entering
+/// through the flux boundary and leaving through the drained one, and closes to 1e-8.
+#[test]
+fn flux_boundary_and_gravity_close_the_balance() {
+    let case = load(
+        "cases/terzaghi.toml",
+        &[
+            "loads.top_traction_compressive=0",
+            "bc.0.inflow=1e-7",
+            "pore_pressure.gravity=[0, -9.81]",
+            "pore_pressure.datum=[0, 10]",
+            "time.end=2000",
+            "time.output_times=[2000]",
+            "verify.times=[2000]",
+        ],
+    );
+    let mut sim = Simulation::new(Model::new(case).unwrap());
+    // hydrostatic start: no flow, zero residual in the p_m rows
+    let p_base0 = sim.x[sim.model.pm_var_of_node[0]];
+    sim.advance_to(2000.0, &mut |_, _| {}).unwrap();
+    let mb = sim.mass_balance_error();
+    println!(
+        "inflow: boundary {:.4e}, matrix {:.4e}, balance {mb:.2e}, p at node 0 {p_base0:.4e}",
+        sim.boundary_inflow,
+        sim.matrix_volume()
+    );
+    assert!(mb <= 1e-8, "{mb:.3e}");
+    assert!(sim.matrix_volume() > 0.0);
+}
+
+/// `[[regions]]` overrides the rock's keys in one physical surface; a name the mesh lacks is an
+/// error naming the key.
+#[test]
+fn region_materials_override_the_rock() {
+    let path = root().join("cases/terzaghi.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let with = format!(
+        "{text}\n[[regions]]\nname = \"rock\"\npermeability = [4e-16, 1e-16]\nbiot_modulus = 5e9\n"
+    );
+    let m = Model::new(Case::from_str_with(&path, &with, &[]).unwrap()).unwrap();
+    let pm = m.poro_materials[0];
+    let want = [4e-13, 1e-13, 0.0];
+    for i in 0..3 {
+        assert!(
+            (pm.mobility[i] - want[i]).abs() <= 1e-12 * 4e-13,
+            "{:?}",
+            pm.mobility
+        );
+    }
+    assert_eq!(pm.biot_modulus, 5e9);
+    assert_eq!(pm.alpha, 0.6);
+    let bad = with.replace("name = \"rock\"", "name = \"shale\"");
+    let e = Model::new(Case::from_str_with(&path, &bad, &[]).unwrap())
+        .err()
+        .expect("unknown region rejected")
+        .to_string();
+    assert!(e.contains("regions[0].name") && e.contains("shale"), "{e}");
 }

@@ -140,7 +140,8 @@ pub struct Simulation {
     pub leaked: f64,
     /// Fluid moved from the fractures into the matrix by coupled leak-off (m²).
     pub leaked_coupled: f64,
-    /// Cumulative fluid entering the matrix through drained boundaries (m²; negative = outflow).
+    /// Cumulative fluid entering the matrix through its boundary, drained and prescribed-flux
+    /// (m²; negative = outflow).
     pub boundary_inflow: f64,
     step_boundary_inflow: f64,
     /// Position of the damage front (distance from the injection point) at `t`.
@@ -606,7 +607,9 @@ impl Simulation {
         }
         // fluid entering the matrix through drained boundaries during the step (the residual of
         // the prescribed p_m rows at the converged state is the inflow they need)
-        self.step_boundary_inflow = self.assembler.fixed_sum(&self.model.dofs, Field::Pm) * dt;
+        self.step_boundary_inflow = (self.assembler.fixed_sum(&self.model.dofs, Field::Pm)
+            + self.model.matrix_inflow_rate)
+            * dt;
         self.commit(x, dmg, dt);
         Ok(StepReport {
             t,
