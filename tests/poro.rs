@@ -345,12 +345,8 @@ fn region_materials_override_the_rock() {
     let m = Model::new(Case::from_str_with(&path, &with, &[]).unwrap()).unwrap();
     let pm = m.poro_materials[0];
     let want = [4e-13, 1e-13, 0.0];
-    for i in 0..3 {
-        assert!(
-            (pm.mobility[i] - want[i]).abs() <= 1e-12 * 4e-13,
-            "{:?}",
-            pm.mobility
-        );
+    for (got, w) in pm.mobility.iter().zip(want) {
+        assert!((got - w).abs() <= 1e-12 * 4e-13, "{:?}", pm.mobility);
     }
     assert_eq!(pm.biot_modulus, 5e9);
     assert_eq!(pm.alpha, 0.6);
