@@ -76,6 +76,8 @@ pub struct Counters {
     pub rejected_steps: usize,
     pub newton_iterations: usize,
     pub factorizations: usize,
+    /// Newton iterations that reused the previous factorization (identical matrix).
+    pub reused_factorizations: usize,
     pub line_search_backtracks: usize,
 }
 
@@ -148,6 +150,8 @@ pub struct Simulation {
     pub front: f64,
     scale_col: Vec<f64>,
     row_scale: Vec<f64>,
+    /// Scaled Jacobian values of the current factorization.
+    factored_values: Vec<f64>,
     /// Print Newton iterations (environment variable `MONOFRAC_DEBUG`).
     pub debug: bool,
     #[allow(clippy::type_complexity)]
@@ -204,6 +208,7 @@ impl Simulation {
             front: 0.0,
             scale_col,
             row_scale: vec![1.0; n],
+            factored_values: Vec::new(),
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
             debug_flags: None,
         };
@@ -437,17 +442,30 @@ impl Simulation {
                     a.values[k] *= self.row_scale[a.row_idx[k]];
                 }
             }
-            let tf = Instant::now();
-            let fac = self.solver.factor(&CscRef {
-                n,
-                col_ptr: &a.col_ptr,
-                row_idx: &a.row_idx,
-                values: &a.values,
-            });
-            let el = tf.elapsed().as_secs_f64();
-            factor_s += el;
-            self.timing.factorization_s += el;
-            self.counters.factorizations += 1;
+            // The scaled matrix of a linear scene (poroelastic consolidation) repeats exactly
+            // while Δt does: reuse the factorization of the same values.
+            let fac = if self.factored_values.as_slice() == a.values.as_slice() {
+                self.counters.reused_factorizations += 1;
+                Ok(())
+            } else {
+                let tf = Instant::now();
+                let fac = self.solver.factor(&CscRef {
+                    n,
+                    col_ptr: &a.col_ptr,
+                    row_idx: &a.row_idx,
+                    values: &a.values,
+                });
+                let el = tf.elapsed().as_secs_f64();
+                factor_s += el;
+                self.timing.factorization_s += el;
+                self.counters.factorizations += 1;
+                if fac.is_ok() {
+                    self.factored_values.clone_from(&a.values);
+                } else {
+                    self.factored_values.clear();
+                }
+                fac
+            };
             if let Err(e) = fac {
                 return Err(NewtonFailure {
                     reason: e.to_string(),
