@@ -661,9 +661,14 @@ impl Simulation {
                     self.leaked += v[0] + v[1];
                 }
             }
+            // advance each node's leak-off clock by the fraction that leaked (the rest is owed)
+            let chi = lk.node_chi(&x);
             for i in 0..self.hist.t_wet.len() {
-                if self.hist.t_wet[i] < t_new {
-                    self.hist.t_leak[i] = t_new;
+                let tz = self.hist.t_wet[i];
+                if tz < t_new {
+                    let c = (self.hist.t_leak[i] - tz).max(0.0).sqrt();
+                    let cn = c + chi[i] * ((t_new - tz).sqrt() - c);
+                    self.hist.t_leak[i] = tz + cn * cn;
                 }
             }
         }
@@ -886,5 +891,31 @@ fn update_cover(model: &Model, cover: &mut [[f64; 2]], damage: &[[f64; 3]], x: &
             front(pts[i1 + 1].0, pts[i1].0)
         };
         cover[e] = [lo, hi];
+    }
+}
+
+impl Simulation {
+    /// Carter volume leaked since `time.start` by the committed wetting times, without the opening
+    /// limiter (m²): with the limiter inactive it equals `leaked` (a consistency check).
+    pub fn carter_volume_unlimited(&self) -> f64 {
+        let Some(lk) = &self.model.leakoff else {
+            return 0.0;
+        };
+        let ts = self.model.case.time.start;
+        let mut v = 0.0;
+        for (e, g) in self.model.geo.elems.iter().enumerate() {
+            if !self.hist.wet[e] {
+                continue;
+            }
+            for i in 0..2 {
+                let tz = self.hist.t_wet[g.pnodes[i]];
+                if !(tz < self.t) {
+                    continue;
+                }
+                let a: f64 = (0..g.npt).map(|q| g.weight[q] * g.np1[q][i]).sum();
+                v += a * 4.0 * lk.coefficient * ((self.t - tz).sqrt() - (ts - tz).max(0.0).sqrt());
+            }
+        }
+        v
     }
 }

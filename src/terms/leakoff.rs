@@ -8,7 +8,12 @@
 //! `χ(w)` limits the leak-off to the fluid that is there: the smooth step `3s² − 2s³`,
 //! `s = clamp(w / w_c, 0, 1)`, of the opening `w_i` at the node, with `w_c`
 //! (`leakoff.closure_aperture`) small against the apertures of the fracture. Carter's law is a
-//! demand of the rock; where the fracture is closed (w ≤ 0) no fluid is left to leak. Without
+//! demand of the rock; where the fracture is closed (w ≤ 0) no fluid is left to leak. The demand
+//! is deferred, not lost: `τ_i` advances only by the leaked fraction (`√(τ − t0)` grows by
+//! `χ (√(t − t0) − √(τ − t0))`), so a node wetted at damage onset — when its opening is still
+//! nanometres — leaks its whole Carter volume once it has opened. (Dropping the throttled part
+//! instead lost 20 % of the leak-off in the K̃ case: the first, singular part of every node's
+//! Carter history passes while the process zone opens it.) Without
 //! the limit a strongly leaking, closed notch asks for more fluid than is pumped
 //! (4 C_L ℓ0 / √t > Q0 at early time), which only a negative stored volume (penetration) could
 //! supply, and Newton fails. The opening enters the residual, so the term has a Jacobian (in
@@ -28,7 +33,7 @@ pub struct CarterLeakoff {
 
 /// Smooth step `χ(w)` and `dχ/dw`.
 #[inline]
-fn limiter(w: f64, wc: f64) -> (f64, f64) {
+pub(crate) fn limiter(w: f64, wc: f64) -> (f64, f64) {
     if w <= 0.0 {
         (0.0, 0.0)
     } else if w >= wc {
@@ -56,6 +61,17 @@ impl CarterLeakoff {
             out[i] = a * 4.0 * self.coefficient * ((t1 - tz).sqrt() - (ta - tz).max(0.0).sqrt());
         }
         out
+    }
+
+    /// χ at every pressure node at state `x` (1 where no element ends at the node).
+    pub fn node_chi(&self, x: &[f64]) -> Vec<f64> {
+        let mut chi = vec![1.0; self.geo.n_pnodes];
+        for (e, g) in self.geo.elems.iter().enumerate() {
+            for i in 0..2 {
+                chi[g.pnodes[i]] = limiter(self.geo.jump(e, i, x)[1], self.closure_aperture).0;
+            }
+        }
+        chi
     }
 
     /// Volume leaked from element `e` per end node during the step ending at `t1`, at state `x`.
