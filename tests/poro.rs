@@ -357,3 +357,30 @@ fn region_materials_override_the_rock() {
         .to_string();
     assert!(e.contains("regions[0].name") && e.contains("shale"), "{e}");
 }
+
+/// Strong Carter leak-off (C_L = 1e-5 m/s^½) from the closed, unconfined notch of the K-vertex
+/// scene: before the opening limiter the first step could not converge (the demand exceeds the
+/// pumped volume). Now it runs; the balance closes; the leaked volume never exceeds the Carter
+/// volume of the committed wetting times (χ ≤ 1: exact bound), and most of it has been paid
+/// (the rest is owed by the nodes of the process zone that are not open yet; 1/2 is a loose
+/// sanity bound, measured 0.91).
+#[test]
+fn strong_carter_leakoff_starts_from_a_closed_notch() {
+    let case = load(
+        "cases/kgd_toughness.toml",
+        &[
+            "leakoff.model=carter",
+            "leakoff.carter_coefficient=1e-5",
+            "time.end=2",
+            "time.output_times=[2]",
+            "verify.times=[2]",
+        ],
+    );
+    let mut sim = Simulation::new(Model::new(case).unwrap());
+    sim.advance_to(2.0, &mut |_, _| {}).expect("strong Carter run");
+    let ideal = sim.carter_volume_unlimited();
+    println!("leaked {:.4e}, Carter by t0 {ideal:.4e}", sim.leaked);
+    assert!(sim.mass_balance_error() <= 1e-8);
+    assert!(sim.leaked <= ideal * (1.0 + 1e-12));
+    assert!(sim.leaked >= 0.5 * ideal);
+}
