@@ -3,18 +3,23 @@
 //! An implicit, monolithically coupled 2D (plane-strain) simulator of hydraulic fracturing.
 //!
 //! ## Model (DESIGN.md §2)
-//! - Solid, quasi-static, small strain: `div σ = 0`, `σ = σ0 + D : ε(u)`, with the in-situ
-//!   stress σ0 in equilibrium at u = 0.
+//! - Solid, quasi-static, small strain: `div σ = 0`, `σ = σ0 + D : ε(u) − α (p_m − p_m0) I`,
+//!   with the in-situ stress σ0 in equilibrium at u = 0.
+//! - Matrix flow where the scene has `rock.permeability` (Biot): `(1/M_b) ∂p_m/∂t + α ∂ε_v/∂t
+//!   − div((k/μ)(∇p_m − ρ_l g)) = q_lk`, q_lk the coupled leak-off `λ (p_f − p_m)` from wetted
+//!   fractures.
 //! - Zero-thickness cohesive interfaces on fracture paths: bilinear traction–separation law with
 //!   irreversible damage (mixed-mode power law), penalty contact in compression. The interface law
 //!   acts on the effective traction `T' = T + p_f n`.
 //! - Fracture flow (lubrication, cubic law) on wetted interfaces:
 //!   `∂w/∂t + w c_l ∂p_f/∂t − ∂/∂s((w_h³/12μ) ∂p_f/∂s) + q_L = Q_inj δ(s − s_inj)`,
-//!   `w_h = <w> + w_res`, Carter leak-off `q_L = 2 C_L/sqrt(t − t0)`.
+//!   `w_h = <w> + w_res`, Carter leak-off `q_L = 2 C_L/sqrt(t − t0) · χ(w)` (volume-limited) or
+//!   coupled leak-off into the matrix.
 //!
 //! ## Unknowns and Newton
-//! Displacement (quadratic triangles by default) and fracture pressure (linear along the
-//! interfaces) are unknowns of one Newton system per step, with the exact Jacobian, solved by
+//! Displacement (quadratic triangles by default), fracture pressure (linear along the
+//! interfaces) and matrix pore pressure (linear on the corner nodes: Taylor–Hood) are unknowns of
+//! one Newton system per step, with the exact Jacobian, solved by
 //! faer's sparse LU whose symbolic analysis is reused while the pattern holds. Backward Euler in
 //! time; steps are limited by accuracy, not by the explicit limit `h / c_p`.
 //!
@@ -34,7 +39,8 @@
 //! | [`metrics`] | half-length, apertures, process zone (DESIGN.md §6) |
 //! | [`output`] | history.csv, summary.json, VTU/PVD, PNG |
 //! | [`analytic`] | KGD vertices, Sneddon, Terzaghi, Mandel |
-//! | [`run`], [`verify`], [`converge`] | the CLI commands |
+//! | [`probes`] | point values as history columns |
+//! | [`run`], [`verify`], [`verify_poro`], [`converge`] | the CLI commands |
 // Dense index loops mirror the element algebra they implement; `!(a > b)` is kept where it
 // must also reject NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]

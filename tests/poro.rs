@@ -377,7 +377,8 @@ fn strong_carter_leakoff_starts_from_a_closed_notch() {
         ],
     );
     let mut sim = Simulation::new(Model::new(case).unwrap());
-    sim.advance_to(2.0, &mut |_, _| {}).expect("strong Carter run");
+    sim.advance_to(2.0, &mut |_, _| {})
+        .expect("strong Carter run");
     let ideal = sim.carter_volume_unlimited();
     println!("leaked {:.4e}, Carter by t0 {ideal:.4e}", sim.leaked);
     assert!(sim.mass_balance_error() <= 1e-8);
