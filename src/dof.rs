@@ -32,6 +32,17 @@ impl Field {
     }
 }
 
+/// Field of variable `v` in the layout `[u (2 per node) | p_f | p_m]`.
+fn field_of(v: usize, n_nodes: usize, n_pnodes: usize) -> Field {
+    if v < 2 * n_nodes {
+        Field::U
+    } else if v < 2 * n_nodes + n_pnodes {
+        Field::Pf
+    } else {
+        Field::Pm
+    }
+}
+
 /// Numbering of the unknowns.
 #[derive(Clone, Debug)]
 pub struct DofMap {
@@ -68,13 +79,7 @@ impl DofMap {
             if fixed[v] {
                 continue;
             }
-            let field = if v < 2 * n_nodes {
-                Field::U
-            } else if v < 2 * n_nodes + n_pnodes {
-                Field::Pf
-            } else {
-                Field::Pm
-            };
+            let field = field_of(v, n_nodes, n_pnodes);
             if tie_of[v] != usize::MAX {
                 let t = tie_of[v];
                 if tie_dof[t] == FIXED {
@@ -121,13 +126,7 @@ impl DofMap {
 
     /// Field of variable `v`.
     pub fn var_field(&self, v: usize) -> Field {
-        if v < 2 * self.n_nodes {
-            Field::U
-        } else if v < 2 * self.n_nodes + self.n_pnodes {
-            Field::Pf
-        } else {
-            Field::Pm
-        }
+        field_of(v, self.n_nodes, self.n_pnodes)
     }
 
     /// Number of unknowns of each field.

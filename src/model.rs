@@ -736,7 +736,7 @@ impl Model {
                     })
                     .collect();
                 let cl = Arc::new(CoupledLeakoff { elems, exchange });
-                terms.push(Box::new(CoupledRef(cl.clone())));
+                terms.push(Box::new(cl.clone()));
                 coupled = Some(cl);
             }
             terms.push(Box::new(DryPressure {
@@ -843,33 +843,6 @@ impl Model {
     /// Change of the matrix fluid content from t = 0 at state `x` (m²; 0 without matrix flow).
     pub fn matrix_content(&self, x: &[f64]) -> f64 {
         self.poro.as_ref().map_or(0.0, |p| p.content(x))
-    }
-}
-
-/// A shared [`CoupledLeakoff`] as a term (the solver also reads its rates).
-struct CoupledRef(Arc<CoupledLeakoff>);
-impl Term for CoupledRef {
-    fn name(&self) -> &'static str {
-        self.0.name()
-    }
-    fn num_elements(&self) -> usize {
-        self.0.num_elements()
-    }
-    fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
-        self.0.element_vars(e, vars)
-    }
-    fn is_active(&self, e: usize, ctx: &crate::terms::Ctx) -> bool {
-        self.0.is_active(e, ctx)
-    }
-    fn evaluate(
-        &self,
-        e: usize,
-        ctx: &crate::terms::Ctx,
-        vars: &[usize],
-        r: &mut [f64],
-        k: Option<&mut [f64]>,
-    ) {
-        self.0.evaluate(e, ctx, vars, r, k)
     }
 }
 

@@ -901,21 +901,14 @@ impl Simulation {
         let Some(lk) = &self.model.leakoff else {
             return 0.0;
         };
-        let ts = self.model.case.time.start;
-        let mut v = 0.0;
-        for (e, g) in self.model.geo.elems.iter().enumerate() {
-            if !self.hist.wet[e] {
-                continue;
-            }
-            for i in 0..2 {
-                let tz = self.hist.t_wet[g.pnodes[i]];
-                if !(tz < self.t) {
-                    continue;
-                }
-                let a: f64 = (0..g.npt).map(|q| g.weight[q] * g.np1[q][i]).sum();
-                v += a * 4.0 * lk.coefficient * ((self.t - tz).sqrt() - (ts - tz).max(0.0).sqrt());
-            }
-        }
-        v
+        let from = vec![self.model.case.time.start; self.hist.t_wet.len()];
+        (0..self.hist.wet.len())
+            .filter(|&e| self.hist.wet[e])
+            .map(|e| {
+                lk.demand(e, self.t, &self.hist.t_wet, &from)
+                    .iter()
+                    .sum::<f64>()
+            })
+            .sum()
     }
 }

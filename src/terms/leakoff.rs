@@ -49,7 +49,7 @@ impl CarterLeakoff {
     /// already accounted for (`t_leak`), with wetting times `tw`. Summed over steps the square
     /// roots telescope, so unlimited the total is exactly `A · 4 C_L sqrt(t − t0)` however the
     /// steps fall.
-    fn demand(&self, e: usize, t1: f64, tw: &[f64], t_leak: &[f64]) -> [f64; 2] {
+    pub fn demand(&self, e: usize, t1: f64, tw: &[f64], t_leak: &[f64]) -> [f64; 2] {
         let g = &self.geo.elems[e];
         let mut out = [0.0; 2];
         for i in 0..2 {

@@ -104,6 +104,28 @@ pub trait Term: Send + Sync {
     fn evaluate(&self, e: usize, ctx: &Ctx, vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>);
 }
 
+/// A term shared with the solver (which also reads it, e.g. the coupled leak-off rates).
+impl<T: Term> Term for std::sync::Arc<T> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn num_elements(&self) -> usize {
+        (**self).num_elements()
+    }
+    fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
+        (**self).element_vars(e, vars)
+    }
+    fn has_jacobian(&self) -> bool {
+        (**self).has_jacobian()
+    }
+    fn is_active(&self, e: usize, ctx: &Ctx) -> bool {
+        (**self).is_active(e, ctx)
+    }
+    fn evaluate(&self, e: usize, ctx: &Ctx, vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>) {
+        (**self).evaluate(e, ctx, vars, r, k)
+    }
+}
+
 /// Largest discrepancy between a term's Jacobian and central finite differences of its residual,
 /// over the elements `elems`, relative to the largest scaled entry of each row.
 ///
