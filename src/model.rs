@@ -636,10 +636,16 @@ impl Model {
         let mut poro = None;
         let mut matrix_inflow_rate = 0.0;
         if has_pm {
-            let p0v = |v: usize| {
-                // initial value of a p_m variable (prescribed or hydrostatic)
-                x0[v]
-            };
+            // reference pore pressure of the Biot coupling: the initial (hydrostatic) state, also
+            // where a boundary prescribes another value (that difference then loads the solid)
+            let mut p_ref = vec![0.0; n_mnodes];
+            for n in 0..n_nodes {
+                let v = pm_var_of_node[n];
+                if v != usize::MAX {
+                    p_ref[v - pm_first] = p_init(mesh.nodes[n]);
+                }
+            }
+            let p0v = |v: usize| p_ref[v - pm_first];
             let pe = Arc::new(PoroElements::new(
                 &mesh,
                 &pm_var_of_node,

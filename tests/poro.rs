@@ -385,3 +385,35 @@ fn strong_carter_leakoff_starts_from_a_closed_notch() {
     assert!(sim.leaked <= ideal * (1.0 + 1e-12));
     assert!(sim.leaked >= 0.5 * ideal);
 }
+
+/// A boundary pore pressure other than the initial one (0.2 MPa on the top of the Terzaghi
+/// column, initially at 0): it loads the solid through the Biot coupling (the column swells
+/// against the settlement of the load alone), the fluid balance counts what enters through it,
+/// and after one consolidation time the base pressure is the load's 0.042 MPa (p/p0 = 0.108 at
+/// T = 1) plus most of the 0.2 MPa boundary rise (measured 0.220 MPa; the diffusion of the
+/// boundary value to the base at T = 1 is 1 − 0.108 = 89 %, so the test asks for > 0.1 MPa more).
+#[test]
+fn prescribed_boundary_pressure_loads_the_solid_and_closes_the_balance() {
+    let run = |sets: &[&str]| {
+        let mut sim = Simulation::new(Model::new(load("cases/terzaghi.toml", sets)).unwrap());
+        let t = sim.model.case.time.end;
+        sim.advance_to(t, &mut |_, _| {}).unwrap();
+        let m = &sim.model;
+        let base = m.probes.iter().find(|p| p.name == "p_base").unwrap();
+        let top = m.probes.iter().find(|p| p.name == "uy_top").unwrap();
+        (
+            monofrac::probes::value(m, &sim.x, base),
+            monofrac::probes::value(m, &sim.x, top),
+            sim.mass_balance_error(),
+        )
+    };
+    let (p_load, u_load, _) = run(&[]);
+    let (p_bc, u_bc, mb) = run(&["bc.3.drained=false", "bc.3.p_m=2e5"]);
+    println!("load only: p_base {p_load:.4e} uy {u_load:.4e}; with p_m = 0.2 MPa: {p_bc:.4e} {u_bc:.4e}, balance {mb:.1e}");
+    assert!(mb <= 1e-8, "{mb:.3e}");
+    assert!(u_bc > u_load, "no swelling from the boundary pressure");
+    assert!(
+        p_bc > p_load + 0.1e6,
+        "boundary pressure did not diffuse in: {p_bc:.4e}"
+    );
+}

@@ -139,6 +139,9 @@ pub struct Simulation {
     /// Fluid stored in the fracture at t = 0 (m²; zero for a closed notch), subtracted in the
     /// mass balance.
     pub initial_volume: f64,
+    /// Matrix fluid content at t = 0 relative to the reference state (nonzero where a boundary
+    /// prescribes a pore pressure other than the initial one), subtracted in the balance.
+    pub initial_matrix: f64,
     pub leaked: f64,
     /// Fluid moved from the fractures into the matrix by coupled leak-off (m²).
     pub leaked_coupled: f64,
@@ -201,6 +204,7 @@ impl Simulation {
             dts: Vec::new(),
             injected: 0.0,
             initial_volume: 0.0,
+            initial_matrix: 0.0,
             leaked: 0.0,
             leaked_coupled: 0.0,
             boundary_inflow: 0.0,
@@ -222,6 +226,7 @@ impl Simulation {
             }
         }
         sim.initial_volume = sim.fracture_volume();
+        sim.initial_matrix = sim.model.matrix_content(&sim.x);
         sim.timing.assembly_s += t0.elapsed().as_secs_f64();
         sim
     }
@@ -746,7 +751,7 @@ impl Simulation {
 
     /// Change of the fluid content of the matrix since t = 0 (m²).
     pub fn matrix_volume(&self) -> f64 {
-        self.model.matrix_content(&self.x)
+        self.model.matrix_content(&self.x) - self.initial_matrix
     }
 
     /// Relative mass-balance error of all the fluid in the model:
