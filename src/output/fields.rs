@@ -100,6 +100,16 @@ impl FieldWriter {
             stress.push(s);
         }
         let region: Vec<i32> = mesh.cell_region.iter().map(|&r| r as i32).collect();
+        let mut point_fields = vec![Field {
+            name: "displacement",
+            data: FieldData::Vector2(&disp),
+        }];
+        if m.poro.is_some() {
+            point_fields.push(Field {
+                name: "pore_pressure",
+                data: FieldData::Scalar(&pore),
+            });
+        }
         let name = format!("bulk_{:04}.vtu", self.count);
         write_vtu(
             &self.dir.join(&name),
@@ -107,23 +117,7 @@ impl FieldWriter {
                 points: &mesh.nodes,
                 cells: &cells,
             },
-            &if m.poro.is_some() {
-                vec![
-                    Field {
-                        name: "displacement",
-                        data: FieldData::Vector2(&disp),
-                    },
-                    Field {
-                        name: "pore_pressure",
-                        data: FieldData::Scalar(&pore),
-                    },
-                ]
-            } else {
-                vec![Field {
-                    name: "displacement",
-                    data: FieldData::Vector2(&disp),
-                }]
-            },
+            &point_fields,
             &[
                 Field {
                     name: "stress",
