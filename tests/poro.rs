@@ -188,6 +188,10 @@ fn bad_poroelastic_input_names_the_key() {
         (vec!["probes.0.point=[5, 50]"], "probes[0]"),
         (vec!["probes.0.field=pressure"], "probes[0].field"),
         (vec!["loads.top_group=lid"], "loads.top_group"),
+        (
+            vec!["solver.front_freeze_iterations=0"],
+            "solver.front_freeze_iterations",
+        ),
     ];
     for (sets, key) in cases {
         let msg = setup_error("cases/terzaghi.toml", &sets);

@@ -383,6 +383,9 @@ pub struct Solver {
     pub line_search: Option<bool>,
     /// Use the previous steps to extrapolate the initial Newton guess.
     pub predictor: Option<bool>,
+    /// Newton iterations after which the fluid-loaded part of the interfaces stops following the
+    /// iterate (default 12). Fewer stops front-point chatter sooner (docs/verification.md).
+    pub front_freeze_iterations: Option<usize>,
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,
@@ -755,6 +758,9 @@ impl Case {
         }
         if let Some(n) = self.solver.max_newton_iterations {
             c.range("solver.max_newton_iterations", n as f64, 1.0, 200.0, true);
+        }
+        if let Some(n) = self.solver.front_freeze_iterations {
+            c.range("solver.front_freeze_iterations", n as f64, 1.0, 200.0, true);
         }
         if let Some(v) = self.solver.tolerance {
             c.range("solver.tolerance", v, 1e-15, 1e-2, true);

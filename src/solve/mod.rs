@@ -35,6 +35,8 @@ pub struct Settings {
     pub growth: f64,
     pub easy_iterations: usize,
     pub max_tip_advance: f64,
+    /// Newton iterations after which the wet part of the interfaces stops following the iterate.
+    pub freeze_cover_after: usize,
 }
 
 impl Settings {
@@ -55,6 +57,7 @@ impl Settings {
             growth: t.growth.unwrap_or(1.5),
             easy_iterations: t.easy_iterations.unwrap_or(5),
             max_tip_advance: t.max_tip_advance_elements.unwrap_or(10.0),
+            freeze_cover_after: s.front_freeze_iterations.unwrap_or(FREEZE_COVER_AFTER),
         }
     }
 }
@@ -547,7 +550,7 @@ impl Simulation {
             self.add_step(x, &dx, alpha);
             // The wet part follows the iterate; frozen late in a hard step so Newton finishes
             // on a fixed set instead of chasing a front that hops between two positions.
-            if it <= FREEZE_COVER_AFTER {
+            if it <= self.settings.freeze_cover_after {
                 update_cover(&self.model, &mut self.hist.wet_cover, &self.hist.damage, x);
             }
             last_dx = (0..n)
@@ -833,7 +836,8 @@ impl Simulation {
     }
 }
 
-/// Newton iterations after which the wet part of the interface stops following the iterate.
+/// Default Newton iterations after which the wet part of the interface stops following the
+/// iterate (`solver.front_freeze_iterations`).
 const FREEZE_COVER_AFTER: usize = 12;
 
 /// Recomputes the wet part of every interface element from the iterate `x`: the points whose
