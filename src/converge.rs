@@ -37,6 +37,9 @@ impl std::str::FromStr for Refine {
     }
 }
 
+/// The rungs and the names of their three error metrics.
+pub type Ladder = (Vec<Rung>, [&'static str; 3]);
+
 /// One rung of the ladder.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Rung {
@@ -62,7 +65,7 @@ pub fn ladder(
     out: &Path,
     sets: &[String],
     quiet: bool,
-) -> Result<Vec<Rung>, (i32, String)> {
+) -> Result<Ladder, (i32, String)> {
     let base = Case::load(case_path, sets).map_err(|e| (2, e.to_string()))?;
     if base.verify.is_none() {
         return Err((
@@ -76,7 +79,7 @@ pub fn ladder(
     let poro = base
         .verify
         .as_ref()
-        .is_some_and(|v| v.solution == "terzaghi" || v.solution == "mandel");
+        .is_some_and(|v| crate::verify_poro::is_poro_solution(&v.solution));
     let mut rungs = Vec::new();
     for k in 0..levels {
         let mut case = base.clone();
@@ -152,7 +155,12 @@ pub fn ladder(
         }
         rungs.push(r);
     }
-    Ok(rungs)
+    let names = if poro {
+        crate::verify_poro::NORMS
+    } else {
+        METRICS
+    };
+    Ok((rungs, names))
 }
 
 /// Observed order between consecutive rungs for metric `i`, in the mesh size (space, both) or in
@@ -215,16 +223,7 @@ pub fn converge_command(
         return Err((2, "--levels must be at least 2".into()));
     }
     std::fs::create_dir_all(out).map_err(|e| (4, format!("{}: {e}", out.display())))?;
-    let rungs = ladder(case, levels, start, mode, out, sets, false)?;
-    let poro = Case::load(case, sets)
-        .ok()
-        .and_then(|c| c.verify)
-        .is_some_and(|v| v.solution == "terzaghi" || v.solution == "mandel");
-    let names: [&str; 3] = if poro {
-        crate::verify_poro::NORMS
-    } else {
-        METRICS
-    };
+    let (rungs, names) = ladder(case, levels, start, mode, out, sets, false)?;
     let mut t = format!(
         "errors: 1 = {}, 2 = {}, 3 = {}\n\n",
         names[0], names[1], names[2]

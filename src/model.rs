@@ -197,19 +197,26 @@ impl Model {
             })
             .collect();
         let nv = 2 * n_nodes + n_pnodes + n_mnodes;
-        // initial (hydrostatic) pore pressure at a point
+        // initial (hydrostatic) pore pressure of each p_m variable
         let pp = &case.pore_pressure;
         let rho_g = [
             case.fluid.density * pp.gravity[0],
             case.fluid.density * pp.gravity[1],
         ];
-        let p_init = |p: [f64; 2]| {
-            pp.initial + rho_g[0] * (p[0] - pp.datum[0]) + rho_g[1] * (p[1] - pp.datum[1])
-        };
+        let mut p_ref = vec![0.0; n_mnodes];
+        for n in 0..n_nodes {
+            let v = pm_var_of_node[n];
+            if v != usize::MAX {
+                let p = mesh.nodes[n];
+                p_ref[v - pm_first] =
+                    pp.initial + rho_g[0] * (p[0] - pp.datum[0]) + rho_g[1] * (p[1] - pp.datum[1]);
+            }
+        }
 
         // ---- boundary conditions
         let mut fixed = vec![false; nv];
         let mut x0 = vec![0.0; nv];
+        x0[pm_first..].copy_from_slice(&p_ref);
         let mut traction_edges = Vec::new();
         let mut inflow_edges: Vec<([usize; 2], [f64; 2])> = Vec::new();
         let names = || {
@@ -242,7 +249,7 @@ impl Model {
                     let v = pm_var_of_node[n];
                     if v != usize::MAX {
                         fixed[v] = true;
-                        x0[v] = bc.p_m.unwrap_or_else(|| p_init(mesh.nodes[n]));
+                        x0[v] = bc.p_m.unwrap_or(p_ref[v - pm_first]);
                     }
                 }
             }
@@ -279,13 +286,11 @@ impl Model {
                     }
                     let nrm = outward_normal(&mesh, e);
                     let tr = traction(sigma0, nrm);
-                    let mut xs = [[0.0; 2]; 3];
-                    for k in 0..3 {
-                        if e.nodes[k] != usize::MAX {
-                            xs[k] = mesh.nodes[e.nodes[k]];
-                        }
-                    }
-                    traction_edges.push((e.nodes, xs, [tr[0] + extra[0], tr[1] + extra[1]]));
+                    traction_edges.push((
+                        e.nodes,
+                        edge_coords(&mesh, e),
+                        [tr[0] + extra[0], tr[1] + extra[1]],
+                    ));
                 }
             }
         }
@@ -294,36 +299,30 @@ impl Model {
         let mut ties: Vec<Vec<usize>> = Vec::new();
         let mut plate: Option<(usize, f64)> = None;
         let lo = &case.loads;
-        if let Some(sig) = lo.top_traction_compressive {
-            let g = mesh.line_group(&lo.top_group).ok_or_else(|| {
+        let load_line = |key: &str, name: &str| {
+            mesh.line_group(name).ok_or_else(|| {
                 cerr(format!(
-                    "loads.top_group = \"{}\": no such physical line in the mesh (have: {})",
-                    lo.top_group,
+                    "{key} = \"{name}\": no such physical line in the mesh (have: {})",
                     names()
                 ))
-            })?;
+            })
+        };
+        if let Some(sig) = lo.top_traction_compressive {
+            let g = load_line("loads.top_group", &lo.top_group)?;
             for e in &g.edges {
                 if e.triangles.len() != 1 {
                     return Err(cerr(format!("loads.top_group: '{}' is an internal line; loads apply on the outer boundary", lo.top_group)));
                 }
                 let nrm = outward_normal(&mesh, e);
-                let mut xs = [[0.0; 2]; 3];
-                for k in 0..3 {
-                    if e.nodes[k] != usize::MAX {
-                        xs[k] = mesh.nodes[e.nodes[k]];
-                    }
-                }
-                traction_edges.push((e.nodes, xs, [-sig * nrm[0], -sig * nrm[1]]));
+                traction_edges.push((
+                    e.nodes,
+                    edge_coords(&mesh, e),
+                    [-sig * nrm[0], -sig * nrm[1]],
+                ));
             }
         }
         if let Some(f) = lo.plate_force {
-            let g = mesh.line_group(&lo.plate_group).ok_or_else(|| {
-                cerr(format!(
-                    "loads.plate_group = \"{}\": no such physical line in the mesh (have: {})",
-                    lo.plate_group,
-                    names()
-                ))
-            })?;
+            let g = load_line("loads.plate_group", &lo.plate_group)?;
             let first = g.edges.first().ok_or_else(|| {
                 cerr(format!(
                     "loads.plate_group: '{}' has no edge",
@@ -567,10 +566,11 @@ impl Model {
                 })?;
             region_keys[r] = Some(rm);
         }
-        let d_regions: Vec<[[f64; 3]; 3]> = region_keys
+        // (E, ν) of each region
+        let elastic: Vec<(f64, f64)> = region_keys
             .iter()
             .map(|rk| {
-                plane_strain_d(
+                (
                     rk.and_then(|r| r.youngs_modulus)
                         .unwrap_or(rock.youngs_modulus),
                     rk.and_then(|r| r.poisson_ratio)
@@ -578,15 +578,14 @@ impl Model {
                 )
             })
             .collect();
+        let d_regions: Vec<[[f64; 3]; 3]> = elastic
+            .iter()
+            .map(|&(e, nu)| plane_strain_d(e, nu))
+            .collect();
         let mut poro_materials = Vec::new();
         if has_pm {
             for (r, rk) in region_keys.iter().enumerate() {
-                let e = rk
-                    .and_then(|r| r.youngs_modulus)
-                    .unwrap_or(rock.youngs_modulus);
-                let nu = rk
-                    .and_then(|r| r.poisson_ratio)
-                    .unwrap_or(rock.poisson_ratio);
+                let (e, nu) = elastic[r];
                 let k_dry = e / (3.0 * (1.0 - 2.0 * nu));
                 let alpha = rk
                     .and_then(|r| r.biot_coefficient)
@@ -620,15 +619,6 @@ impl Model {
                 });
             }
         }
-        // initial pore pressure where it is not prescribed
-        if has_pm {
-            for n in 0..n_nodes {
-                let v = pm_var_of_node[n];
-                if v != usize::MAX && !fixed[v] {
-                    x0[v] = p_init(mesh.nodes[n]);
-                }
-            }
-        }
 
         // ---- terms
         let mut terms: Vec<Box<dyn Term>> =
@@ -636,15 +626,8 @@ impl Model {
         let mut poro = None;
         let mut matrix_inflow_rate = 0.0;
         if has_pm {
-            // reference pore pressure of the Biot coupling: the initial (hydrostatic) state, also
-            // where a boundary prescribes another value (that difference then loads the solid)
-            let mut p_ref = vec![0.0; n_mnodes];
-            for n in 0..n_nodes {
-                let v = pm_var_of_node[n];
-                if v != usize::MAX {
-                    p_ref[v - pm_first] = p_init(mesh.nodes[n]);
-                }
-            }
+            // reference pore pressure of the Biot coupling: the initial state, also where a
+            // boundary prescribes another value (that difference then loads the solid)
             let p0v = |v: usize| p_ref[v - pm_first];
             let pe = Arc::new(PoroElements::new(
                 &mesh,
@@ -850,6 +833,17 @@ impl Model {
     pub fn matrix_content(&self, x: &[f64]) -> f64 {
         self.poro.as_ref().map_or(0.0, |p| p.content(x))
     }
+}
+
+/// Coordinates of an edge's nodes in line order (zeros where an order-1 edge has no middle).
+fn edge_coords(mesh: &Mesh, e: &crate::mesh::GroupEdge) -> [[f64; 2]; 3] {
+    e.nodes.map(|n| {
+        if n == usize::MAX {
+            [0.0; 2]
+        } else {
+            mesh.nodes[n]
+        }
+    })
 }
 
 /// Outward unit normal of a boundary edge (away from its triangle's third corner).

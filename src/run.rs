@@ -359,33 +359,9 @@ pub fn run_loaded(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if sim.debug && sim.model.leakoff.is_some() {
-        eprintln!(
-            "debug: Carter leaked {:.6e} m², unlimited by the committed t0 {:.6e} m²",
-            sim.leaked,
-            sim.carter_volume_unlimited()
-        );
-        let m = &sim.model;
-        let mut t0: Vec<(f64, f64, f64)> = (0..m.dofs.n_pnodes)
-            .filter(|&i| sim.hist.t_wet[i].is_finite())
-            .map(|i| {
-                let w = m
-                    .geo
-                    .elems
-                    .iter()
-                    .enumerate()
-                    .find_map(|(e, g)| {
-                        (0..2)
-                            .find(|&k| g.pnodes[k] == i)
-                            .map(|k| m.geo.jump(e, k, &sim.x)[1])
-                    })
-                    .unwrap_or(f64::NAN);
-                (m.dist_inj[i], sim.hist.t_wet[i], w)
-            })
-            .collect();
-        t0.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (d, t, w) in t0 {
-            eprintln!("debug: t0({d:.3}) = {t:.4} w = {w:.4e}");
+    if sim.debug {
+        for line in sim.wetting_report() {
+            eprintln!("debug: {line}");
         }
     }
     let summary = build_summary(

@@ -21,6 +21,11 @@ use crate::output::history::read_history;
 use crate::output::plot::{line_plot, PlotSpec, Series, SeriesStyle};
 use crate::run::{run_loaded, RunOptions};
 
+/// Whether `solution` is one of the poroelastic references compared here.
+pub fn is_poro_solution(solution: &str) -> bool {
+    solution == "terzaghi" || solution == "mandel"
+}
+
 /// Target on every norm.
 pub const TARGET: f64 = 0.005;
 /// Points of the pressure profile.

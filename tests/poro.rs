@@ -1,7 +1,7 @@
 //! The poroelastic matrix (issue #3): the undrained first step of Terzaghi, Terzaghi and Mandel
 //! against their series solutions, the fluid mass balance, probes, and bad poroelastic input.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use monofrac::case::Case;
 use monofrac::model::Model;
@@ -226,7 +226,6 @@ fn matrix_pressure_only_where_the_scene_has_matrix_flow() {
         .collect();
     assert_eq!(m.dofs.count(monofrac::dof::Field::Pm), corners.len());
     assert!(m.physics.terms.contains(&"biot_coupling"));
-    let _ = Path::new(".");
 }
 
 /// Coupled leak-off on the K-vertex scene with a permeable matrix (k = 1e-17 m², 1 s): fluid

@@ -920,4 +920,41 @@ impl Simulation {
             })
             .sum()
     }
+
+    /// Carter diagnostics (printed with `MONOFRAC_DEBUG`): leaked against the Carter volume of the
+    /// wetting times, then (distance from the injection point, t0, opening) of every wetted node.
+    pub fn wetting_report(&self) -> Vec<String> {
+        if self.model.leakoff.is_none() {
+            return Vec::new();
+        }
+        let m = &self.model;
+        let mut out = vec![format!(
+            "Carter leaked {:.6e} m², unlimited by the committed t0 {:.6e} m²",
+            self.leaked,
+            self.carter_volume_unlimited()
+        )];
+        let mut nodes: Vec<(f64, f64, f64)> = m
+            .geo
+            .elems
+            .iter()
+            .enumerate()
+            .flat_map(|(e, g)| (0..2).map(move |k| (e, k, g.pnodes[k])))
+            .filter(|&(_, _, i)| self.hist.t_wet[i].is_finite())
+            .map(|(e, k, i)| {
+                (
+                    m.dist_inj[i],
+                    self.hist.t_wet[i],
+                    m.geo.jump(e, k, &self.x)[1],
+                )
+            })
+            .collect();
+        nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        nodes.dedup_by(|a, b| a.0 == b.0);
+        out.extend(
+            nodes
+                .into_iter()
+                .map(|(d, t, w)| format!("t0({d:.3}) = {t:.4} w = {w:.4e}")),
+        );
+        out
+    }
 }
