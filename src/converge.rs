@@ -120,6 +120,7 @@ pub fn ladder(
                 &RunOptions {
                     quiet: true,
                     no_fields: true,
+                    ..Default::default()
                 },
             )
             .map_err(|e| (e.exit_code(), e.to_string()))?;

@@ -34,6 +34,9 @@ enum Cmd {
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
+        /// PETSc options (backend "petsc"), after `--`: -- -ksp_type gmres -pc_type ilu
+        #[arg(last = true, allow_hyphen_values = true, value_name = "PETSC_OPTIONS")]
+        solver_options: Vec<String>,
     },
     /// Compare shipped verification cases with their analytic solutions.
     Verify {
@@ -84,6 +87,7 @@ fn main() -> ExitCode {
             out,
             sets,
             quiet,
+            solver_options,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem(&case)));
             match monofrac::run::run_case(
@@ -93,6 +97,7 @@ fn main() -> ExitCode {
                 &monofrac::run::RunOptions {
                     quiet,
                     no_fields: false,
+                    solver_options,
                 },
             ) {
                 Ok(r) => {

@@ -33,6 +33,8 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Skip VTU fields and PNG figures (sweeps, ladders).
     pub no_fields: bool,
+    /// Extra linear-solver options from the command line (PETSc options after `--`).
+    pub solver_options: Vec<String>,
 }
 
 /// Why a run stopped.
@@ -258,7 +260,8 @@ pub fn run_loaded(
             eprintln!("warning: {w}");
         }
     }
-    let mut sim = Simulation::new(model);
+    let mut sim = Simulation::try_new(model, &opts.solver_options)
+        .map_err(|e| RunError::Solver(format!("{}: {e}", case_path.display())))?;
     let oerr = |e: crate::output::vtu::OutputError| RunError::Output(e.to_string());
     let clusters: Vec<String> = if sim.model.inj_point.is_some() {
         vec!["c1".into()]

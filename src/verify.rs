@@ -237,6 +237,7 @@ pub fn verify_command(
             &RunOptions {
                 quiet: false,
                 no_fields: false,
+                ..Default::default()
             },
         )
         .map_err(|e| (e.exit_code(), e.to_string()))?;

@@ -218,6 +218,7 @@ pub fn verify_poro_case(
         &RunOptions {
             quiet: no_fields,
             no_fields,
+            ..Default::default()
         },
     )
     .map_err(|e| (e.exit_code(), e.to_string()))?;

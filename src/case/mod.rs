@@ -55,6 +55,9 @@ pub struct Case {
     pub time: Time,
     #[serde(default)]
     pub solver: Solver,
+    /// Which linear solver the Newton iterations use.
+    #[serde(default)]
+    pub linear_solver: LinearSolverKeys,
     #[serde(default)]
     pub bc: Vec<BoundaryCondition>,
     /// Matrix pore pressure: initial state and gravity (scenes with matrix flow).
@@ -389,6 +392,26 @@ pub struct Solver {
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,
+}
+
+/// Backends of `linear_solver.backend`.
+pub const LINEAR_SOLVER_BACKENDS: [&str; 2] = ["faer", "petsc"];
+
+#[derive(Clone, Debug, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearSolverKeys {
+    /// `"faer"` (default: sparse LU, pure Rust) or `"petsc"` (KSP; needs the `petsc` feature).
+    pub backend: Option<String>,
+    /// PETSc options, e.g. `"-ksp_type preonly -pc_type lu -pc_factor_mat_solver_type mumps"`
+    /// (backend `"petsc"`; options given after `--` on the command line are applied after these).
+    #[serde(default)]
+    pub petsc_options: String,
+}
+
+impl LinearSolverKeys {
+    pub fn backend(&self) -> &str {
+        self.backend.as_deref().unwrap_or("faer")
+    }
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -814,15 +837,31 @@ impl Case {
                 c.finite(&format!("bc[{i}].traction[1]"), v[1]);
             }
         }
+        let backend = self.linear_solver.backend();
+        if !LINEAR_SOLVER_BACKENDS.contains(&backend) {
+            c.errors.push(format!(
+                "linear_solver.backend = \"{backend}\": expected one of {LINEAR_SOLVER_BACKENDS:?}"
+            ));
+        } else if backend == "petsc" && !cfg!(feature = "petsc") {
+            c.errors.push(
+                "linear_solver.backend = \"petsc\": this build has no PETSc (hint: build with `cargo build --release --features petsc`, needs Debian petsc-dev)".into(),
+            );
+        }
+        if backend != "petsc" && !self.linear_solver.petsc_options.trim().is_empty() {
+            c.errors.push(
+                "linear_solver.petsc_options: only used with linear_solver.backend = \"petsc\""
+                    .into(),
+            );
+        }
         for f in &self.output.formats {
             if f != "vtu" && f != "xdmf" {
                 c.errors.push(format!(
                     "output.formats: unknown format \"{f}\" (expected \"vtu\" or \"xdmf\")"
                 ));
             }
-            if f == "xdmf" {
+            if f == "xdmf" && !cfg!(feature = "hdf5") {
                 c.errors.push(
-                    "output.formats: \"xdmf\" needs the `hdf5` cargo feature, not built in".into(),
+                    "output.formats: \"xdmf\" needs the `hdf5` cargo feature, not built in (hint: `cargo build --release --features hdf5`, needs Debian libhdf5-dev)".into(),
                 );
             }
         }

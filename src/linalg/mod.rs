@@ -5,8 +5,34 @@
 //! (`analyze`), the numeric factorization every Newton iteration (`factor`).
 
 mod faer_lu;
+#[cfg(feature = "petsc")]
+pub mod petsc;
 
 pub use faer_lu::FaerLu;
+
+use crate::case::LinearSolverKeys;
+
+/// The solver a case asks for (`[linear_solver]`). `extra_options` are PETSc options from the
+/// command line (after `--`), applied after `linear_solver.petsc_options`.
+pub fn make_solver(
+    keys: &LinearSolverKeys,
+    extra_options: &[String],
+) -> Result<Box<dyn LinearSolver>, LinearSolverError> {
+    match keys.backend() {
+        "faer" => Ok(Box::new(FaerLu::new())),
+        #[cfg(feature = "petsc")]
+        "petsc" => Ok(Box::new(petsc::PetscKsp::new(
+            &keys.petsc_options,
+            extra_options,
+        )?)),
+        other => {
+            let _ = extra_options;
+            Err(LinearSolverError::Setup(format!(
+                "linear_solver.backend = \"{other}\" is not built in"
+            )))
+        }
+    }
+}
 
 /// Failure of a linear solve.
 #[derive(Debug, thiserror::Error)]
@@ -15,6 +41,8 @@ pub enum LinearSolverError {
     Symbolic(String),
     #[error("factorization failed (singular or ill-conditioned Jacobian): {0}")]
     Factor(String),
+    #[error("linear solver setup: {0}")]
+    Setup(String),
     #[error("linear solve produced non-finite values")]
     NonFinite,
 }

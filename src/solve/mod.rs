@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use crate::assembly::Assembler;
 use crate::dof::{Field, FIXED};
-use crate::linalg::{CscRef, FaerLu, LinearSolver};
+use crate::linalg::{make_solver, CscRef, LinearSolver, LinearSolverError};
 use crate::model::Model;
 use crate::terms::{Ctx, History};
 
@@ -165,15 +165,33 @@ pub struct Simulation {
 }
 
 impl Simulation {
+    /// A simulation with the case's linear solver (`[linear_solver]`).
+    ///
+    /// # Panics
+    /// If the linear solver cannot be set up; [`Simulation::try_new`] returns the error instead.
     pub fn new(model: Model) -> Simulation {
+        Self::try_new(model, &[]).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// A simulation with the case's linear solver; `solver_options` are extra PETSc options
+    /// (from the command line).
+    pub fn try_new(
+        model: Model,
+        solver_options: &[String],
+    ) -> Result<Simulation, LinearSolverError> {
+        let solver = make_solver(&model.case.linear_solver, solver_options)?;
+        Self::with_solver(model, solver)
+    }
+
+    /// A simulation that uses the given linear solver.
+    pub fn with_solver(
+        model: Model,
+        mut solver: Box<dyn LinearSolver>,
+    ) -> Result<Simulation, LinearSolverError> {
         let t0 = Instant::now();
         let settings = Settings::from_model(&model);
         let assembler = Assembler::new(&model.terms, &model.dofs);
-        let mut solver: Box<dyn LinearSolver> = Box::new(FaerLu::new());
-        // An analysis failure here would only come from an inconsistent pattern (a bug).
-        solver
-            .analyze(assembler.n, &assembler.col_ptr, &assembler.row_idx)
-            .expect("symbolic analysis of the Jacobian pattern");
+        solver.analyze(assembler.n, &assembler.col_ptr, &assembler.row_idx)?;
         let scale_col = model
             .dofs
             .dof_field
@@ -231,7 +249,7 @@ impl Simulation {
         sim.initial_volume = sim.fracture_volume();
         sim.initial_matrix = sim.model.matrix_content(&sim.x);
         sim.timing.assembly_s += t0.elapsed().as_secs_f64();
-        sim
+        Ok(sim)
     }
 
     fn pnode_wet(&self, wet: &[bool]) -> Vec<bool> {

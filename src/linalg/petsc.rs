@@ -1,0 +1,1 @@
+//! PETSc KSP backend (feature `petsc`): being written.
