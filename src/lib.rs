@@ -48,6 +48,7 @@
 pub mod analytic;
 pub mod assembly;
 pub mod case;
+pub mod checkpoint;
 pub mod constitutive;
 pub mod converge;
 pub mod dof;

@@ -21,10 +21,17 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Cmd {
-    /// Run a scene from a TOML case file.
+    /// Run a scene from a TOML case file, or continue one from a checkpoint.
     Run {
-        /// Case file (TOML).
-        case: PathBuf,
+        /// Case file (TOML); optional with --restart (the checkpoint holds its case).
+        #[arg(required_unless_present = "restart")]
+        case: Option<PathBuf>,
+        /// Write the whole state to OUT/checkpoints/step_<N>.ckpt every N accepted steps.
+        #[arg(long, value_name = "N", default_value_t = 0)]
+        checkpoint_every: usize,
+        /// Continue from a checkpoint file (output goes to its run folder unless --out).
+        #[arg(long, value_name = "FILE")]
+        restart: Option<PathBuf>,
         /// Output folder (default: out/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -84,22 +91,30 @@ fn main() -> ExitCode {
     let res: Result<(), (i32, String)> = match cli.cmd {
         Cmd::Run {
             case,
+            checkpoint_every,
+            restart,
             out,
             sets,
             quiet,
             solver_options,
         } => {
-            let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem(&case)));
-            match monofrac::run::run_case(
-                &case,
-                &sets,
-                &out,
-                &monofrac::run::RunOptions {
-                    quiet,
-                    no_fields: false,
-                    solver_options,
-                },
-            ) {
+            let opts = monofrac::run::RunOptions {
+                quiet,
+                no_fields: false,
+                solver_options,
+                checkpoint_every,
+            };
+            let result = match (&restart, &case) {
+                (Some(ck), _) => {
+                    monofrac::run::restart_case(ck, case.as_deref(), &sets, out.as_deref(), &opts)
+                }
+                (None, Some(case)) => {
+                    let out = out.unwrap_or_else(|| PathBuf::from("out").join(stem(case)));
+                    monofrac::run::run_case(case, &sets, &out, &opts)
+                }
+                (None, None) => unreachable!("clap requires a case without --restart"),
+            };
+            match result {
                 Ok(r) => {
                     let s = &r.summary;
                     let what = if s.dofs.p_f > 0 {

@@ -22,7 +22,7 @@ use crate::model::Model;
 use crate::terms::History;
 
 /// Metrics of one state.
-#[derive(Clone, Debug, Default, serde::Serialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct FractureMetrics {
     pub half_length_m: f64,
     pub tip_length_m: f64,

@@ -18,6 +18,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::case::Case;
+use crate::checkpoint::{Checkpoint, RunState};
 use crate::dof::Field;
 use crate::metrics::{fracture_metrics, FractureMetrics};
 use crate::model::Model;
@@ -35,6 +36,8 @@ pub struct RunOptions {
     pub no_fields: bool,
     /// Extra linear-solver options from the command line (PETSc options after `--`).
     pub solver_options: Vec<String>,
+    /// Write a checkpoint every this many accepted steps (0: none).
+    pub checkpoint_every: usize,
 }
 
 /// Why a run stopped.
@@ -62,7 +65,7 @@ impl RunError {
 }
 
 /// Metrics of the state at one stop time.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Snapshot {
     pub time_s: f64,
     #[serde(flatten)]
@@ -251,6 +254,55 @@ pub fn run_loaded(
     out_dir: &Path,
     opts: &RunOptions,
 ) -> Result<RunResult, RunError> {
+    run_inner(case, case_path, out_dir, opts, None)
+}
+
+/// Continues a run from a checkpoint (`monofrac run --restart FILE`). The case is the
+/// checkpoint's, with `sets` applied, unless `case_path` names one (it must describe the same
+/// mesh and unknowns). The output goes to `out_dir`, by default the checkpoint's run folder;
+/// history rows and field files written there after the checkpoint are dropped.
+pub fn restart_case(
+    checkpoint: &Path,
+    case_path: Option<&Path>,
+    sets: &[String],
+    out_dir: Option<&Path>,
+    opts: &RunOptions,
+) -> Result<RunResult, RunError> {
+    let ck = Checkpoint::read(checkpoint).map_err(RunError::Input)?;
+    let (case, path) = match case_path {
+        Some(p) => (
+            Case::load(p, sets).map_err(|e| RunError::Input(e.to_string()))?,
+            p.to_path_buf(),
+        ),
+        None => (
+            ck.case(checkpoint, sets).map_err(RunError::Input)?,
+            ck.case_path.clone(),
+        ),
+    };
+    let out = match out_dir {
+        Some(o) => o.to_path_buf(),
+        None => checkpoint
+            .parent()
+            .and_then(Path::parent)
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from(".")),
+    };
+    run_inner(
+        case,
+        &path,
+        &out,
+        opts,
+        Some((checkpoint.to_path_buf(), ck)),
+    )
+}
+
+fn run_inner(
+    case: Case,
+    case_path: &Path,
+    out_dir: &Path,
+    opts: &RunOptions,
+    resume: Option<(PathBuf, Checkpoint)>,
+) -> Result<RunResult, RunError> {
     let wall = Instant::now();
     std::fs::create_dir_all(out_dir)
         .map_err(|e| RunError::Output(format!("{}: cannot create: {e}", out_dir.display())))?;
@@ -268,22 +320,69 @@ pub fn run_loaded(
     } else {
         Vec::new()
     };
-    let mut hist = HistoryWriter::create(
-        &out_dir.join("history.csv"),
-        &clusters,
-        &extra_columns(&sim.model),
-    )
-    .map_err(oerr)?;
-    let mut fields = if opts.no_fields {
-        None
-    } else {
-        Some(FieldWriter::new(out_dir).map_err(oerr)?)
+    let history_path = out_dir.join("history.csv");
+    let extra = extra_columns(&sim.model);
+    let mut snapshots = Vec::new();
+    let mut pz_max = 0usize;
+    let mut last_field_t = sim.t;
+    let (mut hist, mut fields, mut history_rows) = match resume {
+        None => {
+            let mut hist = HistoryWriter::create(&history_path, &clusters, &extra).map_err(oerr)?;
+            let mut fields = if opts.no_fields {
+                None
+            } else {
+                Some(FieldWriter::new(out_dir).map_err(oerr)?)
+            };
+            let met0 = fracture_metrics(&sim.model, &sim.x, &sim.hist);
+            hist.write(&history_row(&sim, None, &met0)).map_err(oerr)?;
+            if let Some(f) = fields.as_mut() {
+                f.write(&sim).map_err(oerr)?;
+            }
+            (hist, fields, 1usize)
+        }
+        Some((ck_path, ck)) => {
+            sim.restore(ck.sim)
+                .map_err(|e| RunError::Input(format!("{}: {e}", ck_path.display())))?;
+            let r = ck.run;
+            snapshots = r.snapshots;
+            for (s, p) in snapshots.iter_mut().zip(r.snapshot_profiles) {
+                s.profile = p;
+            }
+            pz_max = r.process_zone_max;
+            last_field_t = r.last_field_time;
+            let (mut hist, kept) =
+                HistoryWriter::resume(&history_path, &clusters, &extra, r.history_rows)
+                    .map_err(oerr)?;
+            let mut rows = r.history_rows;
+            if !kept {
+                // a new folder: the history starts at the checkpoint
+                let met = fracture_metrics(&sim.model, &sim.x, &sim.hist);
+                hist.write(&history_row(&sim, None, &met)).map_err(oerr)?;
+                rows = 1;
+                if !opts.quiet {
+                    eprintln!(
+                        "note: {} has no history up to the checkpoint; it starts at t = {:.6e} s",
+                        history_path.display(),
+                        sim.t
+                    );
+                }
+            }
+            let fields = if opts.no_fields {
+                None
+            } else {
+                Some(FieldWriter::resume(out_dir, r.field_count, &r.field_entries).map_err(oerr)?)
+            };
+            if !opts.quiet {
+                eprintln!(
+                    "restart from {} at t = {:.6e} s (step {})",
+                    ck_path.display(),
+                    sim.t,
+                    sim.counters.steps
+                );
+            }
+            (hist, fields, rows)
+        }
     };
-    let met0 = fracture_metrics(&sim.model, &sim.x, &sim.hist);
-    hist.write(&history_row(&sim, None, &met0)).map_err(oerr)?;
-    if let Some(f) = fields.as_mut() {
-        f.write(&sim).map_err(oerr)?;
-    }
     // Stop times.
     let case = &sim.model.case;
     let t_end = case.time.end;
@@ -293,9 +392,12 @@ pub fn run_loaded(
     }
     stops.push(t_end);
     let t_start = case.time.start;
-    stops.retain(|&t| t > t_start && t <= t_end * (1.0 + 1e-12));
+    let t_now = sim.t;
+    stops.retain(|&t| t > t_start && t > t_now * (1.0 + 1e-12) && t <= t_end * (1.0 + 1e-12));
     stops.sort_by(|a, b| a.total_cmp(b));
     stops.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * t_end);
+    let every_fields = sim.model.case.output.every;
+    let every_ckpt = opts.checkpoint_every;
     let tty = std::io::stderr().is_terminal() && !opts.quiet;
     let bar = if tty {
         let b = indicatif::ProgressBar::new(1000);
@@ -308,20 +410,41 @@ pub fn run_loaded(
         None
     };
     let mut last_log = Instant::now();
-    let mut snapshots = Vec::new();
-    let mut pz_max = 0usize;
     let mut write_err: Option<RunError> = None;
     let mut failure: Option<String> = None;
-    let mut last_field_t = sim.t;
+    let mut last_checkpoint = sim.counters.steps;
     for &stop in &stops {
         let res = {
             let mut on_step = |s: &Simulation, rep: &StepReport| {
                 let met = fracture_metrics(&s.model, &s.x, &s.hist);
                 pz_max = pz_max.max(met.process_zone_elements);
                 if write_err.is_none() {
-                    if let Err(e) = hist.write(&history_row(s, Some(rep), &met)) {
-                        write_err = Some(RunError::Output(e.to_string()));
+                    match hist.write(&history_row(s, Some(rep), &met)) {
+                        Ok(()) => history_rows += 1,
+                        Err(e) => write_err = Some(RunError::Output(e.to_string())),
                     }
+                }
+                let step = s.counters.steps;
+                if write_err.is_none() && every_fields > 0 && step % every_fields == 0 {
+                    if let Some(f) = fields.as_mut() {
+                        match f.write(s) {
+                            Ok(()) => last_field_t = s.t,
+                            Err(e) => write_err = Some(RunError::Output(e.to_string())),
+                        }
+                    }
+                }
+                if write_err.is_none() && every_ckpt > 0 && step % every_ckpt == 0 {
+                    let run = run_state(
+                        &snapshots,
+                        pz_max,
+                        last_field_t,
+                        fields.as_ref(),
+                        history_rows,
+                    );
+                    if let Err(e) = save_checkpoint(s, case_path, out_dir, run) {
+                        write_err = Some(RunError::Output(e));
+                    }
+                    last_checkpoint = step;
                 }
                 let msg = format!(
                     "{:.4e} s  step {}  dt {:.2e}  it {}  L {:.4} m",
@@ -349,6 +472,17 @@ pub fn run_loaded(
         }
         sim.timing.output_s += to.elapsed().as_secs_f64();
         if let Err(msg) = res {
+            // the last converged state, so the run can be continued with other settings
+            if every_ckpt > 0 && sim.counters.steps > last_checkpoint {
+                let run = run_state(
+                    &snapshots,
+                    pz_max,
+                    last_field_t,
+                    fields.as_ref(),
+                    history_rows,
+                );
+                save_checkpoint(&sim, case_path, out_dir, run).map_err(RunError::Output)?;
+            }
             failure = Some(msg);
             break;
         }
@@ -391,6 +525,36 @@ pub fn run_loaded(
         summary,
         out_dir: out_dir.to_path_buf(),
     })
+}
+
+/// The run loop's part of a checkpoint.
+fn run_state(
+    snapshots: &[Snapshot],
+    pz_max: usize,
+    last_field_t: f64,
+    fields: Option<&FieldWriter>,
+    history_rows: usize,
+) -> RunState {
+    let (field_count, field_entries) = fields.map(FieldWriter::written).unwrap_or_default();
+    RunState {
+        snapshots: snapshots.to_vec(),
+        snapshot_profiles: snapshots.iter().map(|s| s.profile.clone()).collect(),
+        process_zone_max: pz_max,
+        last_field_time: last_field_t,
+        field_entries,
+        field_count,
+        history_rows,
+    }
+}
+
+fn save_checkpoint(
+    sim: &Simulation,
+    case_path: &Path,
+    out_dir: &Path,
+    run: RunState,
+) -> Result<(), String> {
+    let ck = Checkpoint::new(&sim.model.case, case_path, sim.state(), run)?;
+    ck.write(&Checkpoint::path_for(out_dir, sim.counters.steps))
 }
 
 fn write_summary(out_dir: &Path, s: &Summary) -> Result<(), RunError> {

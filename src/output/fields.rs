@@ -27,6 +27,42 @@ impl FieldWriter {
         Ok(FieldWriter { dir, pvd, count: 0 })
     }
 
+    /// Continues the series of a restarted run: `count` outputs written, listed in `entries`
+    /// as (time, part, file relative to `out`).
+    pub fn resume(
+        out: &Path,
+        count: usize,
+        entries: &[(f64, usize, String)],
+    ) -> Result<FieldWriter, OutputError> {
+        let dir = out.join("fields");
+        std::fs::create_dir_all(&dir).map_err(|e| OutputError::Io {
+            path: dir.clone(),
+            source: e,
+        })?;
+        let entries = entries
+            .iter()
+            .map(|(time, part, file)| super::pvd::PvdEntry {
+                time: *time,
+                part: *part,
+                file: file.clone(),
+            })
+            .collect();
+        let pvd = PvdWriter::resume(out.join("fields.pvd"), entries)?;
+        Ok(FieldWriter { dir, pvd, count })
+    }
+
+    /// Outputs written and their (time, part, file) entries (for a checkpoint).
+    pub fn written(&self) -> (usize, Vec<(f64, usize, String)>) {
+        (
+            self.count,
+            self.pvd
+                .entries()
+                .iter()
+                .map(|e| (e.time, e.part, e.file.clone()))
+                .collect(),
+        )
+    }
+
     /// Writes the current state of `sim`.
     pub fn write(&mut self, sim: &Simulation) -> Result<(), OutputError> {
         let m = &sim.model;

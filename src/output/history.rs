@@ -99,6 +99,51 @@ impl HistoryWriter {
         })
     }
 
+    /// Continues the history of a restarted run: when `path` has this header and at least `rows`
+    /// data rows, keeps the first `rows` of them (dropping what an interrupted run wrote after
+    /// its checkpoint) and appends; otherwise starts a new file. Returns whether the old rows
+    /// were kept.
+    pub fn resume(
+        path: &Path,
+        clusters: &[String],
+        extra: &[String],
+        rows: usize,
+    ) -> Result<(HistoryWriter, bool), OutputError> {
+        let mut head: Vec<String> = COLUMNS.iter().map(|s| s.to_string()).collect();
+        head.extend(clusters.iter().map(|c| format!("length_m_{c}")));
+        head.extend(extra.iter().cloned());
+        let header = head.join(",");
+        let kept = std::fs::read_to_string(path).ok().and_then(|text| {
+            let lines: Vec<&str> = text.lines().collect();
+            (lines.first() == Some(&header.as_str()) && lines.len() > rows)
+                .then(|| lines[..=rows].join("\n") + "\n")
+        });
+        let Some(text) = kept else {
+            return Ok((Self::create(path, clusters, extra)?, false));
+        };
+        std::fs::write(path, text).map_err(|e| OutputError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+        let f = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| OutputError::Io {
+                path: path.to_path_buf(),
+                source: e,
+            })?;
+        let w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(BufWriter::new(f));
+        Ok((
+            HistoryWriter {
+                path: path.to_path_buf(),
+                w,
+            },
+            true,
+        ))
+    }
+
     pub fn write(&mut self, r: &Row) -> Result<(), OutputError> {
         let f = |v: f64| format!("{v:.10e}");
         let mut rec = vec![

@@ -56,6 +56,17 @@ impl PvdWriter {
         Ok(w)
     }
 
+    /// A writer that continues a collection from `entries` (a restarted run) and rewrites the
+    /// file with them.
+    pub fn resume(path: impl AsRef<Path>, entries: Vec<PvdEntry>) -> Result<Self, OutputError> {
+        let w = PvdWriter {
+            path: path.as_ref().to_path_buf(),
+            entries,
+        };
+        w.flush()?;
+        Ok(w)
+    }
+
     /// Add a dataset for part 0 at `time` and rewrite the file.
     pub fn add(&mut self, time: f64, file: impl AsRef<Path>) -> Result<(), OutputError> {
         self.add_part(time, 0, file)

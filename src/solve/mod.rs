@@ -63,7 +63,7 @@ impl Settings {
 }
 
 /// Wall time spent in each phase (s).
-#[derive(Clone, Debug, Default, serde::Serialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Timing {
     pub assembly_s: f64,
     pub factorization_s: f64,
@@ -73,7 +73,7 @@ pub struct Timing {
 }
 
 /// Counters over the run.
-#[derive(Clone, Debug, Default, serde::Serialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Counters {
     pub steps: usize,
     pub rejected_steps: usize,
@@ -117,6 +117,31 @@ struct NewtonResult {
     res_p: f64,
     res_m: f64,
     factor_s: f64,
+}
+
+/// Everything of a [`Simulation`] that evolves from step to step: what a checkpoint stores
+/// (the model is rebuilt from the case). Restoring it continues the run exactly where it was.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct SimState {
+    pub x: Vec<f64>,
+    pub x_prev: Vec<f64>,
+    pub hist: History,
+    /// The fluid-loaded part of each interface element at the last iterate (not part of the
+    /// serialized `History`, which skips it).
+    pub wet_cover: Vec<[f64; 2]>,
+    pub t: f64,
+    pub dt: f64,
+    pub dt_prev: f64,
+    pub timing: Timing,
+    pub counters: Counters,
+    pub dts: Vec<f64>,
+    pub injected: f64,
+    pub initial_volume: f64,
+    pub initial_matrix: f64,
+    pub leaked: f64,
+    pub leaked_coupled: f64,
+    pub boundary_inflow: f64,
+    pub front: f64,
 }
 
 /// The evolving solution of a model.
@@ -250,6 +275,83 @@ impl Simulation {
         sim.initial_matrix = sim.model.matrix_content(&sim.x);
         sim.timing.assembly_s += t0.elapsed().as_secs_f64();
         Ok(sim)
+    }
+
+    /// The evolving state (for a checkpoint).
+    pub fn state(&self) -> SimState {
+        SimState {
+            x: self.x.clone(),
+            x_prev: self.x_prev.clone(),
+            hist: self.hist.clone(),
+            wet_cover: self.hist.wet_cover.clone(),
+            t: self.t,
+            dt: self.dt,
+            dt_prev: self.dt_prev,
+            timing: self.timing.clone(),
+            counters: self.counters.clone(),
+            dts: self.dts.clone(),
+            injected: self.injected,
+            initial_volume: self.initial_volume,
+            initial_matrix: self.initial_matrix,
+            leaked: self.leaked,
+            leaked_coupled: self.leaked_coupled,
+            boundary_inflow: self.boundary_inflow,
+            front: self.front,
+        }
+    }
+
+    /// Continues from a saved state; refuses one whose sizes do not fit this model.
+    pub fn restore(&mut self, s: SimState) -> Result<(), String> {
+        let n = self.x.len();
+        let h = &self.hist;
+        let sizes = [
+            ("unknowns", s.x.len(), n),
+            ("previous unknowns", s.x_prev.len(), n),
+            (
+                "interface damage points",
+                s.hist.damage.len(),
+                h.damage.len(),
+            ),
+            ("interface elements", s.hist.wet.len(), h.wet.len()),
+            ("pressure nodes", s.hist.t_wet.len(), h.t_wet.len()),
+            ("fluid storage entries", s.hist.mass.len(), h.mass.len()),
+        ];
+        for (what, got, want) in sizes {
+            if got != want {
+                return Err(format!(
+                    "the checkpoint has {got} {what}, the model {want}: not a state of this case and mesh"
+                ));
+            }
+        }
+        if !(s.t.is_finite() && s.dt > 0.0 && s.dt_prev > 0.0) {
+            return Err(format!("bad time state t = {}, dt = {}", s.t, s.dt));
+        }
+        if !s.wet_cover.is_empty() && s.wet_cover.len() != self.hist.damage.len() {
+            return Err(format!(
+                "the checkpoint has {} fluid-loaded interface parts, the model {}",
+                s.wet_cover.len(),
+                self.hist.damage.len()
+            ));
+        }
+        self.x = s.x;
+        self.x_prev = s.x_prev;
+        self.hist = s.hist;
+        self.hist.wet_cover = s.wet_cover;
+        self.t = s.t;
+        self.dt = s.dt;
+        self.dt_prev = s.dt_prev;
+        self.timing = s.timing;
+        self.counters = s.counters;
+        self.dts = s.dts;
+        self.injected = s.injected;
+        self.initial_volume = s.initial_volume;
+        self.initial_matrix = s.initial_matrix;
+        self.leaked = s.leaked;
+        self.leaked_coupled = s.leaked_coupled;
+        self.boundary_inflow = s.boundary_inflow;
+        self.front = s.front;
+        self.factored_values.clear();
+        Ok(())
     }
 
     fn pnode_wet(&self, wet: &[bool]) -> Vec<bool> {

@@ -1,0 +1,300 @@
+//! Checkpoint and restart as a user drives them: `monofrac run CASE --checkpoint-every N`, then
+//! `monofrac run --restart OUT/checkpoints/step_<k>.ckpt`. A restarted run must repeat the
+//! uninterrupted one: every history column but the wall-time one (`factor_s`) to 1e-10
+//! relative (the checkpoint keeps every f64 bit, so in practice the rows are identical).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use monofrac::output::history::read_history;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn monofrac(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_monofrac"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run monofrac")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("monofrac-restart-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "monofrac failed: {}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn run(case: &str, out: &Path, sets: &[&str], extra: &[&str]) -> Output {
+    let mut args = vec!["run", case, "--out", out.to_str().unwrap(), "-q"];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    args.extend(extra);
+    monofrac(&args)
+}
+
+/// Rows of `b` whose time is > `from` equal the rows of `a` at the same times (1e-10 relative),
+/// and both end at the same time with the same number of rows after `from`.
+fn assert_same_history(a: &Path, b: &Path, from: f64) {
+    let (ha, ca) = read_history(&a.join("history.csv")).unwrap();
+    let (hb, cb) = read_history(&b.join("history.csv")).unwrap();
+    assert_eq!(ha, hb, "history headers differ");
+    let ia: Vec<usize> = (0..ca[0].len()).filter(|&i| ca[0][i] > from).collect();
+    let ib: Vec<usize> = (0..cb[0].len()).filter(|&i| cb[0][i] > from).collect();
+    assert!(ia.len() > 3, "too few rows after the checkpoint");
+    assert_eq!(ia.len(), ib.len(), "rows after t = {from}");
+    for (col, name) in ha.iter().enumerate() {
+        if name == "factor_s" {
+            continue;
+        }
+        for (&i, &j) in ia.iter().zip(&ib) {
+            let (x, y) = (ca[col][i], cb[col][j]);
+            let scale = x.abs().max(y.abs()).max(f64::MIN_POSITIVE);
+            assert!(
+                (x - y).abs() <= 1e-10 * scale,
+                "{name} at t = {}: {x} vs {y}",
+                ca[0][i]
+            );
+        }
+    }
+}
+
+fn checkpoint_time(ck: &Path) -> f64 {
+    monofrac::checkpoint::Checkpoint::read(ck).unwrap().sim.t
+}
+
+/// KGD with Carter leak-off (wetting times, deferred leak-off and damage are history): restart at
+/// step 14 into a new folder and into a copy of the interrupted run's folder.
+#[test]
+fn restarted_kgd_with_carter_leakoff_repeats_the_uninterrupted_run() {
+    let d = tmp("kgd");
+    let a = d.join("a");
+    let sets = [
+        "time.end=1.0",
+        "time.output_times=[0.5, 1.0]",
+        "verify.times=[1.0]",
+        "leakoff.model=\"carter\"",
+        "leakoff.carter_coefficient=3e-6",
+    ];
+    ok(&run(
+        "cases/kgd_toughness.toml",
+        &a,
+        &sets,
+        &["--checkpoint-every", "7"],
+    ));
+    let ck = a.join("checkpoints/step_14.ckpt");
+    assert!(ck.exists(), "no checkpoint at step 14");
+    assert!(a.join("checkpoints/step_21.ckpt").exists());
+    let t_ck = checkpoint_time(&ck);
+    assert!(t_ck > 0.0 && t_ck < 1.0);
+
+    // into a new folder: history starts at the checkpoint
+    let b = d.join("b");
+    ok(&monofrac(&[
+        "run",
+        "--restart",
+        ck.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "-q",
+    ]));
+    assert_same_history(&a, &b, t_ck);
+
+    // into the interrupted run's own folder (default): rows after the checkpoint are rewritten
+    let c = d.join("c");
+    std::fs::create_dir_all(&c).unwrap();
+    for f in ["history.csv", "summary.json"] {
+        std::fs::copy(a.join(f), c.join(f)).unwrap();
+    }
+    std::fs::create_dir_all(c.join("checkpoints")).unwrap();
+    let ck_c = c.join("checkpoints/step_14.ckpt");
+    std::fs::copy(&ck, &ck_c).unwrap();
+    ok(&monofrac(&[
+        "run",
+        "--restart",
+        ck_c.to_str().unwrap(),
+        "-q",
+    ]));
+    assert_same_history(&a, &c, -1.0);
+    let sa: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    let sc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(c.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "steps",
+        "newton_iterations",
+        "mass_balance_error",
+        "final_metrics",
+    ] {
+        assert_eq!(sa[k], sc[k], "summary {k}");
+    }
+    // the field series is continued: three output times, one file per part
+    let pvd = std::fs::read_to_string(c.join("fields.pvd")).unwrap();
+    assert_eq!(pvd.matches("part=\"0\"").count(), 3, "{pvd}");
+}
+
+/// Poroelastic Terzaghi (p_m unknowns, boundary-inflow ledger): restart halfway.
+#[test]
+fn restarted_terzaghi_repeats_the_uninterrupted_run() {
+    let d = tmp("terzaghi");
+    let a = d.join("a");
+    let sets = ["mesh.file=\"../meshes/terzaghi_coarse.msh\""];
+    ok(&run(
+        "cases/terzaghi.toml",
+        &a,
+        &sets,
+        &["--checkpoint-every", "50"],
+    ));
+    let ck = a.join("checkpoints/step_100.ckpt");
+    let t_ck = checkpoint_time(&ck);
+    let b = d.join("b");
+    ok(&monofrac(&[
+        "run",
+        "--restart",
+        ck.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "-q",
+    ]));
+    assert_same_history(&a, &b, t_ck);
+}
+
+/// `--set` on restart changes the stored case (here: run on to a later end time); a case file
+/// given beside `--restart` must describe the same mesh.
+#[test]
+fn restart_extends_the_run_and_checks_the_case() {
+    let d = tmp("extend");
+    let a = d.join("a");
+    let sets = [
+        "time.end=0.5",
+        "time.output_times=[0.5]",
+        "verify.times=[0.5]",
+    ];
+    ok(&run(
+        "cases/kgd_toughness.toml",
+        &a,
+        &sets,
+        &["--checkpoint-every", "5"],
+    ));
+    let ck = a.join("checkpoints/step_10.ckpt");
+    let b = d.join("b");
+    ok(&monofrac(&[
+        "run",
+        "--restart",
+        ck.to_str().unwrap(),
+        "--out",
+        b.to_str().unwrap(),
+        "-q",
+        "--set",
+        "time.end=0.8",
+    ]));
+    let (_, cols) = read_history(&b.join("history.csv")).unwrap();
+    let t_last = *cols[0].last().unwrap();
+    assert!((t_last - 0.8).abs() < 1e-12, "ended at {t_last}");
+
+    // another mesh: refused with the checkpoint named
+    let o = monofrac(&[
+        "run",
+        "cases/kgd_toughness.toml",
+        "--restart",
+        ck.to_str().unwrap(),
+        "--out",
+        d.join("c").to_str().unwrap(),
+        "-q",
+        "--set",
+        "mesh.refine=1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("step_10.ckpt") && e.contains("not a state of this case"),
+        "{e}"
+    );
+}
+
+/// A file that is not a checkpoint, and a missing one: one-line errors, exit code 2.
+#[test]
+fn bad_checkpoint_files_are_refused() {
+    let d = tmp("bad");
+    let junk = d.join("junk.ckpt");
+    std::fs::write(&junk, b"definitely not msgpack").unwrap();
+    for f in [junk, d.join("missing.ckpt")] {
+        let o = monofrac(&["run", "--restart", f.to_str().unwrap(), "-q"]);
+        assert_eq!(o.status.code(), Some(2));
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(
+            e.contains(f.to_str().unwrap()) && !e.contains("panicked"),
+            "{e}"
+        );
+    }
+}
+
+/// A step that fails leaves a checkpoint of the last converged step, from which the run goes on
+/// with other solver settings.
+#[test]
+fn a_failed_step_leaves_a_checkpoint_to_continue_from() {
+    let d = tmp("fail");
+    let a = d.join("a");
+    // the shipped case cuts its third step: with no cuts allowed the run stops there
+    let o = run(
+        "cases/kgd_toughness.toml",
+        &a,
+        &[
+            "time.end=1.0",
+            "time.output_times=[1.0]",
+            "verify.times=[1.0]",
+            "solver.max_newton_iterations=12",
+            "solver.max_step_cuts=0",
+        ],
+        &["--checkpoint-every", "1000"],
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let cks: Vec<_> = std::fs::read_dir(a.join("checkpoints"))
+        .expect("checkpoints folder")
+        .filter_map(|e| e.ok())
+        .collect();
+    assert_eq!(cks.len(), 1);
+    let ck = cks[0].path();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "failed");
+    let steps = s["steps"].as_u64().unwrap();
+    assert!(steps >= 1);
+    assert!(
+        ck.ends_with(format!("step_{steps}.ckpt")),
+        "{} after {steps} steps",
+        ck.display()
+    );
+    let o = monofrac(&[
+        "run",
+        "--restart",
+        ck.to_str().unwrap(),
+        "-q",
+        "--set",
+        "solver.max_newton_iterations=25",
+        "--set",
+        "solver.max_step_cuts=12",
+    ]);
+    ok(&o);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["status"], "completed");
+}
