@@ -231,7 +231,7 @@ impl Model {
                 mesh.point_group_nodes(g)
             } else {
                 return Err(cerr(format!(
-                    "bc[{i}].group = \"{}\": no such physical group in the mesh (have: {})",
+                    "bc[{i}].group = \"{}\": no such physical group in the mesh (hint: the groups are {})",
                     bc.group,
                     names()
                 )));
@@ -302,7 +302,7 @@ impl Model {
         let load_line = |key: &str, name: &str| {
             mesh.line_group(name).ok_or_else(|| {
                 cerr(format!(
-                    "{key} = \"{name}\": no such physical line in the mesh (have: {})",
+                    "{key} = \"{name}\": no such physical line in the mesh (hint: the lines are {})",
                     names()
                 ))
             })
@@ -396,7 +396,7 @@ impl Model {
         if let Some(inj) = &case.injection {
             let g = mesh.point_group(&inj.point).ok_or_else(|| {
                 cerr(format!(
-                    "injection.point = \"{}\": no such physical point in the mesh (have: {})",
+                    "injection.point = \"{}\": no such physical point in the mesh (hint: the groups are {})",
                     inj.point,
                     names()
                 ))
@@ -410,7 +410,7 @@ impl Model {
             let pn = mesh.interfaces.pnode_at_base(base).ok_or_else(|| {
                 let p = mesh.nodes[base];
                 cerr(format!(
-                    "injection.point = \"{}\" at ({:.4}, {:.4}) is not on any fracture path (mesh.fracture_paths = {:?})",
+                    "injection.point = \"{}\" at ({:.4}, {:.4}) is not on any fracture path (mesh.fracture_paths = {:?}; hint: embed the point in a path curve so it is a node of the path)",
                     inj.point, p[0], p[1], case.mesh.fracture_paths
                 ))
             })?;
@@ -559,7 +559,7 @@ impl Model {
                 .position(|n| *n == rm.name)
                 .ok_or_else(|| {
                     cerr(format!(
-                    "regions[{i}].name = \"{}\": no such physical surface in the mesh (have: {})",
+                    "regions[{i}].name = \"{}\": no such physical surface in the mesh (hint: the surfaces are {})",
                     rm.name,
                     mesh.regions.join(", ")
                 ))

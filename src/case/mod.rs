@@ -901,7 +901,10 @@ fn resolve(case: &Path, p: &Path) -> PathBuf {
 
 /// `line N: message` from a toml error, on one line.
 fn toml_error_line(text: &str, e: &toml::de::Error) -> String {
-    let msg = e.message().trim().replace('\n', " ");
+    let mut msg = e.message().trim().replace('\n', " ");
+    if msg.contains("duplicate key") {
+        msg.push_str(" (hint: a key may appear once per table)");
+    }
     match e.span() {
         Some(span) => {
             let line = text[..span.start.min(text.len())].matches('\n').count() + 1;

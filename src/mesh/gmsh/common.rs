@@ -277,7 +277,7 @@ impl NodeTable {
         if let Some(bad) = xyz.iter().find(|v| !v.is_finite()) {
             return Err(src.err(
                 coord_loc,
-                format!("node {tag} has a non-finite coordinate ({bad})"),
+                format!("node {tag} has a non-finite coordinate ({bad}) (hint: the binary data is corrupt; export the mesh again)"),
             ));
         }
         let index = self.coords.len();
