@@ -140,7 +140,11 @@ fn cases() -> Vec<Bad> {
         Bad::mesh("empty mesh", Vec::new(), &["bad.msh", "empty"]),
         Bad::mesh(
             "MSH 4.1 ASCII truncated",
-            v41.lines().take(400).collect::<Vec<_>>().join("\n").into_bytes(),
+            v41.lines()
+                .take(400)
+                .collect::<Vec<_>>()
+                .join("\n")
+                .into_bytes(),
             &["bad.msh", "$Elements"],
         ),
         Bad::mesh(
@@ -150,7 +154,11 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::mesh(
             "MSH 2.2 truncated",
-            v22.lines().take(200).collect::<Vec<_>>().join("\n").into_bytes(),
+            v22.lines()
+                .take(200)
+                .collect::<Vec<_>>()
+                .join("\n")
+                .into_bytes(),
             &["bad.msh", "$Elements"],
         ),
         Bad::mesh(
@@ -276,7 +284,12 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::case(
             "unknown key",
-            |c| c.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\nviscosty = 1.0"),
+            |c| {
+                c.replace(
+                    "poisson_ratio = 0.25",
+                    "poisson_ratio = 0.25\nviscosty = 1.0",
+                )
+            },
             &["case.toml", "viscosty"],
         ),
         Bad::case(
@@ -296,7 +309,12 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::case(
             "duplicate key",
-            |c| c.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\npoisson_ratio = 0.2"),
+            |c| {
+                c.replace(
+                    "poisson_ratio = 0.25",
+                    "poisson_ratio = 0.25\npoisson_ratio = 0.2",
+                )
+            },
             &["case.toml", "poisson_ratio"],
         ),
         Bad::case(
@@ -331,7 +349,12 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::case(
             "negative permeability",
-            |c| c.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\npermeability = -1e-18"),
+            |c| {
+                c.replace(
+                    "poisson_ratio = 0.25",
+                    "poisson_ratio = 0.25\npermeability = -1e-18",
+                )
+            },
             &["case.toml", "permeability"],
         ),
         Bad::case(
@@ -366,7 +389,12 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::case(
             "negative compressibility",
-            |c| c.replace("viscosity = 1e-3", "viscosity = 1e-3\ncompressibility = -1e-9"),
+            |c| {
+                c.replace(
+                    "viscosity = 1e-3",
+                    "viscosity = 1e-3\ncompressibility = -1e-9",
+                )
+            },
             &["case.toml", "fluid.compressibility"],
         ),
         Bad::case(
@@ -411,7 +439,12 @@ fn cases() -> Vec<Bad> {
         ),
         Bad::case(
             "missing fracture path group",
-            |c| c.replace("fracture_paths = [\"crack\"]", "fracture_paths = [\"crak\"]"),
+            |c| {
+                c.replace(
+                    "fracture_paths = [\"crack\"]",
+                    "fracture_paths = [\"crak\"]",
+                )
+            },
             &["crak"],
         ),
         Bad::case(
@@ -427,20 +460,37 @@ fn cases() -> Vec<Bad> {
         Bad::case(
             "region not in the mesh",
             |c| {
-                c.replace("poisson_ratio = 0.25", "poisson_ratio = 0.25\npermeability = 1e-18\nbiot_modulus = 1e10")
-                    + "[[regions]]\nname = \"granite\"\nyoungs_modulus = 20e9\n"
+                c.replace(
+                    "poisson_ratio = 0.25",
+                    "poisson_ratio = 0.25\npermeability = 1e-18\nbiot_modulus = 1e10",
+                ) + "[[regions]]\nname = \"granite\"\nyoungs_modulus = 20e9\n"
             },
             &["granite"],
         ),
-        Bad::set("--set without a value", "rock.youngs_modulus", &["--set", "KEY=VALUE"]),
+        Bad::set(
+            "--set without a value",
+            "rock.youngs_modulus",
+            &["--set", "KEY=VALUE"],
+        ),
         Bad::set("--set of an unknown key", "rock.young=1e9", &["young"]),
-        Bad::set("--set of a bad value", "rock.poisson_ratio=0.7", &["rock.poisson_ratio"]),
+        Bad::set(
+            "--set of a bad value",
+            "rock.poisson_ratio=0.7",
+            &["rock.poisson_ratio"],
+        ),
     ]
 }
 
 /// Words that tell the user what was expected.
 const HINTS: [&str; 9] = [
-    "hint", "expected", "must", "did you mean", "one of", "unknown", "missing", "not found",
+    "hint",
+    "expected",
+    "must",
+    "did you mean",
+    "one of",
+    "unknown",
+    "missing",
+    "not found",
     "supported",
 ];
 

@@ -192,8 +192,29 @@ fn failed_step_keeps_the_output() {
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert!(!stderr(&o).contains("panicked"));
-    assert_eq!(summary(&d)["status"], "failed");
-    assert!(d.join("history.csv").exists());
+    let s = summary(&d);
+    assert_eq!(s["status"], "failed");
+    // one line naming the case, the failed step and where the output is
+    let e = stderr(&o);
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(
+        e.contains("kgd_toughness.toml") && e.contains("did not converge"),
+        "{e}"
+    );
+    // what was computed is readable: the history parses, the collection is a complete document
+    // listing files that exist
+    let (_, cols) = monofrac::output::history::read_history(&d.join("history.csv")).unwrap();
+    assert!(!cols[0].is_empty());
+    assert_eq!(
+        *cols[0].last().unwrap(),
+        s["time_reached_s"].as_f64().unwrap()
+    );
+    let pvd = std::fs::read_to_string(d.join("fields.pvd")).unwrap();
+    assert!(pvd.trim_end().ends_with("</VTKFile>"), "{pvd}");
+    for f in pvd.split("file=\"").skip(1) {
+        let f = &f[..f.find('"').unwrap()];
+        assert!(d.join(f).exists(), "{f} listed but missing");
+    }
 }
 
 /// Carter leak-off: the fluid balance closes (injected = stored + leaked to round-off) and the

@@ -240,8 +240,15 @@ impl fmt::Display for HintSuffix<'_> {
 
 /// Reads a Gmsh mesh file.
 pub fn read_msh(path: &Path) -> Result<RawMesh, MeshError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| MeshError::new(path, Location::None, format!("cannot read file: {e} (hint: mesh.file is relative to the case file's folder)")))?;
+    let bytes = std::fs::read(path).map_err(|e| {
+        MeshError::new(
+            path,
+            Location::None,
+            format!(
+                "cannot read file: {e} (hint: mesh.file is relative to the case file's folder)"
+            ),
+        )
+    })?;
     read_msh_bytes(path, &bytes)
 }
 
