@@ -61,6 +61,7 @@ pub mod output;
 pub mod probes;
 pub mod run;
 pub mod solve;
+pub mod stability;
 pub mod terms;
 pub mod verify;
 pub mod verify_poro;

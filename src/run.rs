@@ -26,6 +26,7 @@ use crate::output::fields::{aperture_profile, FieldWriter};
 use crate::output::history::{HistoryWriter, Row};
 use crate::output::plot::{line_plot, PlotSpec, Series, SeriesStyle};
 use crate::solve::{Counters, Simulation, StepReport, Timing};
+use crate::stability::{StabilityProbe, StabilityReport};
 
 /// Options of a run besides the case.
 #[derive(Clone, Debug, Default)]
@@ -113,6 +114,9 @@ pub struct Summary {
     pub final_metrics: FractureMetrics,
     pub snapshots: Vec<Snapshot>,
     pub warnings: Vec<String>,
+    /// Spurious-oscillation counts over the run (worst step; [`crate::stability`]). After a
+    /// restart, over the continued part only.
+    pub stability: StabilityReport,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -396,6 +400,7 @@ fn run_inner(
     stops.retain(|&t| t > t_start && t > t_now * (1.0 + 1e-12) && t <= t_end * (1.0 + 1e-12));
     stops.sort_by(|a, b| a.total_cmp(b));
     stops.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * t_end);
+    let mut stability = StabilityProbe::new(&sim.model);
     let every_fields = sim.model.case.output.every;
     let every_ckpt = opts.checkpoint_every;
     let tty = std::io::stderr().is_terminal() && !opts.quiet;
@@ -418,6 +423,7 @@ fn run_inner(
             let mut on_step = |s: &Simulation, rep: &StepReport| {
                 let met = fracture_metrics(&s.model, &s.x, &s.hist);
                 pz_max = pz_max.max(met.process_zone_elements);
+                stability.check(&s.x, &s.x_prev, &s.hist.t_wet, s.t);
                 if write_err.is_none() {
                     match hist.write(&history_row(s, Some(rep), &met)) {
                         Ok(()) => history_rows += 1,
@@ -501,7 +507,7 @@ fn run_inner(
             eprintln!("debug: {line}");
         }
     }
-    let summary = build_summary(
+    let mut summary = build_summary(
         &sim,
         case_path,
         &snapshots,
@@ -509,6 +515,7 @@ fn run_inner(
         failure.clone(),
         wall.elapsed().as_secs_f64(),
     );
+    summary.stability = stability.report;
     write_summary(out_dir, &summary)?;
     if !opts.no_fields && sim.model.case.output.figures {
         figures(out_dir, &sim, &snapshots).map_err(oerr)?;
@@ -645,6 +652,7 @@ fn build_summary(
         final_metrics,
         snapshots: snaps.to_vec(),
         warnings: m.warnings.clone(),
+        stability: StabilityReport::default(),
     }
 }
 

@@ -1,0 +1,198 @@
+//! Spurious-oscillation measures of a state, checked after every accepted step of a run and
+//! reported in `summary.json` (`stability`).
+//!
+//! - **p_f**: along the fracture network (pressure nodes joined by interface elements, wetted
+//!   nodes only) the fluid pressure of an injection has no interior extremum: it falls from the
+//!   injection point towards the tips. A *p_f extremum* is a wetted pressure node, not the
+//!   injection node and not an end of the wetted network, whose pressure exceeds all its wetted
+//!   neighbours', or is below all of them, by more than `TOL` of the pressure range on the
+//!   network.
+//! - **p_m**: the increment of the matrix pore pressure over one step obeys a maximum principle
+//!   away from sources: an interior node (not on the outer boundary, not on a fracture face,
+//!   whose neighbours share a triangle with it) that is a strict extremum of Δp_m over its
+//!   neighbours by more than `TOL` of the increment's range is a *p_m extremum*. The undrained
+//!   first step of a consolidation problem with an unstable element pair shows them at once
+//!   (Terzaghi without stabilisation: `tests/poro.rs`).
+//!
+//! Physical extrema exist (a shut-in fracture re-distributing its pressure, a matrix with a
+//! pressure source inside), so the counts are a diagnostic, reported with the step where they
+//! were largest; `monofrac stress-test` flags scenes whose counts are nonzero.
+
+use std::collections::BTreeSet;
+
+use serde::Serialize;
+
+use crate::model::Model;
+
+/// Relative size beyond which an extremum counts (of the range of the field or increment).
+pub const TOL: f64 = 1e-4;
+
+/// Worst counts seen over a run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct StabilityReport {
+    /// Largest number of p_f extrema in one accepted state, and the time of that state.
+    pub pf_extrema: usize,
+    pub pf_extrema_time_s: f64,
+    /// Largest number of p_m increment extrema in one step, and the time of that step.
+    pub pm_extrema: usize,
+    pub pm_extrema_time_s: f64,
+    /// Whether any unknown was ever non-finite in an accepted state (never expected: Newton
+    /// rejects such iterates).
+    pub nonfinite: bool,
+}
+
+/// Neighbour graphs of the pressure unknowns of a model.
+pub struct StabilityProbe {
+    /// For each pressure node: its neighbours along interface elements, and its variable.
+    pf_adj: Vec<Vec<usize>>,
+    pf_var: Vec<usize>,
+    inj_pnode: Option<usize>,
+    /// For each interior p_m variable: its neighbours (p_m variables).
+    pm_adj: Vec<(usize, Vec<usize>)>,
+    pub report: StabilityReport,
+}
+
+impl StabilityProbe {
+    pub fn new(m: &Model) -> StabilityProbe {
+        let np = m.dofs.n_pnodes;
+        let mut pf_adj: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); np];
+        for g in &m.geo.elems {
+            let [a, b] = g.pnodes;
+            if a != b {
+                pf_adj[a].insert(b);
+                pf_adj[b].insert(a);
+            }
+        }
+        let pf_var = (0..np).map(|k| m.dofs.pf_var(k)).collect();
+        let inj_pnode = (0..np).find(|&k| m.dist_inj[k] == 0.0);
+        let mut pm_adj = Vec::new();
+        if m.poro.is_some() {
+            let mesh = &m.mesh;
+            let nv = m.dofs.n_vars();
+            let mut adj: std::collections::BTreeMap<usize, BTreeSet<usize>> = Default::default();
+            let mut edges: std::collections::HashMap<(usize, usize), usize> = Default::default();
+            for t in 0..mesh.num_cells() {
+                let c = mesh.cell(t);
+                let v = [0, 1, 2].map(|k| m.pm_var_of_node[c[k]]);
+                for i in 0..3 {
+                    for j in 0..3 {
+                        if i != j {
+                            adj.entry(v[i]).or_default().insert(v[j]);
+                        }
+                    }
+                    let (a, b) = (v[i], v[(i + 1) % 3]);
+                    *edges.entry((a.min(b), a.max(b))).or_default() += 1;
+                }
+            }
+            let mut excluded = vec![false; nv];
+            for ((a, b), n) in edges {
+                if n == 1 {
+                    excluded[a] = true;
+                    excluded[b] = true;
+                }
+            }
+            for g in &m.geo.elems {
+                for k in 0..g.npt {
+                    for node in [g.plus[k], g.minus[k]] {
+                        if let Some(&v) = m.pm_var_of_node.get(node) {
+                            if v < nv {
+                                excluded[v] = true;
+                            }
+                        }
+                    }
+                }
+            }
+            for (v, nb) in adj {
+                if !excluded[v] {
+                    pm_adj.push((v, nb.into_iter().collect()));
+                }
+            }
+        }
+        StabilityProbe {
+            pf_adj: pf_adj
+                .into_iter()
+                .map(|s| s.into_iter().collect())
+                .collect(),
+            pf_var,
+            inj_pnode,
+            pm_adj,
+            report: StabilityReport::default(),
+        }
+    }
+
+    /// Counts the extrema of the accepted state `x` (previous state `x_prev`, wetting times
+    /// `t_wet`) at time `t` and keeps the worst.
+    pub fn check(&mut self, x: &[f64], x_prev: &[f64], t_wet: &[f64], t: f64) {
+        if x.iter().any(|v| !v.is_finite()) {
+            self.report.nonfinite = true;
+        }
+        let pf = self.pf_extrema(x, t_wet);
+        if pf > self.report.pf_extrema {
+            self.report.pf_extrema = pf;
+            self.report.pf_extrema_time_s = t;
+        }
+        let pm = self.pm_extrema(x, x_prev);
+        if pm > self.report.pm_extrema {
+            self.report.pm_extrema = pm;
+            self.report.pm_extrema_time_s = t;
+        }
+    }
+
+    fn pf_extrema(&self, x: &[f64], t_wet: &[f64]) -> usize {
+        let wet = |k: usize| t_wet.get(k).is_some_and(|t| t.is_finite());
+        let p = |k: usize| x[self.pf_var[k]];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in (0..self.pf_var.len()).filter(|&k| wet(k)) {
+            lo = lo.min(p(k));
+            hi = hi.max(p(k));
+        }
+        if !(hi > lo) {
+            return 0;
+        }
+        let tol = TOL * (hi - lo);
+        let mut n = 0;
+        for k in 0..self.pf_var.len() {
+            if !wet(k) || Some(k) == self.inj_pnode {
+                continue;
+            }
+            let nb: Vec<f64> = self.pf_adj[k]
+                .iter()
+                .filter(|&&j| wet(j))
+                .map(|&j| p(j))
+                .collect();
+            if nb.len() < 2 {
+                continue; // an end of the wetted network
+            }
+            let pk = p(k);
+            if nb.iter().all(|&q| pk > q + tol) || nb.iter().all(|&q| pk < q - tol) {
+                n += 1;
+            }
+        }
+        n
+    }
+
+    fn pm_extrema(&self, x: &[f64], x_prev: &[f64]) -> usize {
+        if self.pm_adj.is_empty() {
+            return 0;
+        }
+        let d = |v: usize| x[v] - x_prev[v];
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (v, nb) in &self.pm_adj {
+            for &w in nb.iter().chain(std::iter::once(v)) {
+                lo = lo.min(d(w));
+                hi = hi.max(d(w));
+            }
+        }
+        if !(hi > lo) {
+            return 0;
+        }
+        let tol = TOL * (hi - lo);
+        self.pm_adj
+            .iter()
+            .filter(|(v, nb)| {
+                let dv = d(*v);
+                nb.iter().all(|&w| dv > d(w) + tol) || nb.iter().all(|&w| dv < d(w) - tol)
+            })
+            .count()
+    }
+}
