@@ -277,7 +277,7 @@ pub fn run_loaded(
     let mut fields = if opts.no_fields {
         None
     } else {
-        Some(FieldWriter::new(out_dir).map_err(oerr)?)
+        Some(FieldWriter::new(out_dir, &sim.model.case.output.formats).map_err(oerr)?)
     };
     let met0 = fracture_metrics(&sim.model, &sim.x, &sim.hist);
     hist.write(&history_row(&sim, None, &met0)).map_err(oerr)?;

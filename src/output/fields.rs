@@ -1,30 +1,71 @@
-//! Field output for ParaView: per output time a bulk `.vtu` (displacement, total stress, pore
-//! pressure where the scene has matrix flow, region) and a
-//! fracture `.vtu` (the interface elements as lines carrying aperture, pressure, damage), both
-//! listed in `fields.pvd` as parts 0 and 1 of each time step.
+//! Field output for ParaView: per output time a bulk grid (displacement, total stress, pore
+//! pressure where the scene has matrix flow, region) and a fracture grid (the interface elements
+//! as lines carrying aperture, pressure, damage), written in the formats of `output.formats`:
+//!
+//! * `"vtu"`: `fields/bulk_NNNN.vtu` and `fields/fracture_NNNN.vtu`, both listed in `fields.pvd`
+//!   as parts 0 and 1 of each time step;
+//! * `"xdmf"` (cargo feature `hdf5`): one `fields.xdmf` + `fields.h5` holding the same fields
+//!   (same names and components) as two temporal collections, `bulk` and `fracture`
+//!   ([`super::xdmf`]).
 
 use std::path::{Path, PathBuf};
 
 use super::pvd::PvdWriter;
 use super::vtu::{write_vtu, CellKind, Field, FieldData, OutputError, VtuMesh};
+#[cfg(feature = "hdf5")]
+use super::xdmf::Part;
 use crate::fem::tri_gradients;
 use crate::solve::Simulation;
 
 pub struct FieldWriter {
     dir: PathBuf,
-    pvd: PvdWriter,
+    /// VTU + PVD output, when `"vtu"` is among the formats.
+    pvd: Option<PvdWriter>,
+    #[cfg(feature = "hdf5")]
+    xdmf: Option<super::xdmf::XdmfWriter>,
     count: usize,
 }
 
 impl FieldWriter {
-    pub fn new(out: &Path) -> Result<FieldWriter, OutputError> {
+    /// Starts the field output in `out` for the given `output.formats` (`"vtu"`, `"xdmf"`).
+    pub fn new(out: &Path, formats: &[String]) -> Result<FieldWriter, OutputError> {
+        let has = |f: &str| formats.iter().any(|g| g == f);
+        if let Some(f) = formats.iter().find(|f| *f != "vtu" && *f != "xdmf") {
+            return Err(OutputError::invalid(
+                out,
+                format!("unknown field format \"{f}\" (expected \"vtu\" or \"xdmf\")"),
+            ));
+        }
         let dir = out.join("fields");
-        std::fs::create_dir_all(&dir).map_err(|e| OutputError::Io {
-            path: dir.clone(),
-            source: e,
-        })?;
-        let pvd = PvdWriter::new(out.join("fields.pvd"))?;
-        Ok(FieldWriter { dir, pvd, count: 0 })
+        let pvd = if has("vtu") {
+            std::fs::create_dir_all(&dir).map_err(|e| OutputError::Io {
+                path: dir.clone(),
+                source: e,
+            })?;
+            Some(PvdWriter::new(out.join("fields.pvd"))?)
+        } else {
+            None
+        };
+        #[cfg(feature = "hdf5")]
+        let xdmf = if has("xdmf") {
+            Some(super::xdmf::XdmfWriter::new(out.join("fields.xdmf"))?)
+        } else {
+            None
+        };
+        #[cfg(not(feature = "hdf5"))]
+        if has("xdmf") {
+            return Err(OutputError::invalid(
+                &out.join("fields.xdmf"),
+                "the \"xdmf\" format needs the `hdf5` cargo feature (cargo build --release --features hdf5)",
+            ));
+        }
+        Ok(FieldWriter {
+            dir,
+            pvd,
+            #[cfg(feature = "hdf5")]
+            xdmf,
+            count: 0,
+        })
     }
 
     /// Writes the current state of `sim`.
@@ -110,27 +151,40 @@ impl FieldWriter {
                 data: FieldData::Scalar(&pore),
             });
         }
-        let name = format!("bulk_{:04}.vtu", self.count);
-        write_vtu(
-            &self.dir.join(&name),
-            &VtuMesh {
-                points: &mesh.nodes,
-                cells: &cells,
+        let bulk_cells = [
+            Field {
+                name: "stress",
+                data: FieldData::Tensor2Sym(&stress),
             },
-            &point_fields,
-            &[
-                Field {
-                    name: "stress",
-                    data: FieldData::Tensor2Sym(&stress),
-                },
-                Field {
-                    name: "region",
-                    data: FieldData::Int(&region),
-                },
-            ],
-            Some(sim.t),
-        )?;
-        self.pvd.add_part(sim.t, 0, format!("fields/{name}"))?;
+            Field {
+                name: "region",
+                data: FieldData::Int(&region),
+            },
+        ];
+        let bulk_mesh = VtuMesh {
+            points: &mesh.nodes,
+            cells: &cells,
+        };
+        if let Some(pvd) = self.pvd.as_mut() {
+            let name = format!("bulk_{:04}.vtu", self.count);
+            write_vtu(
+                &self.dir.join(&name),
+                &bulk_mesh,
+                &point_fields,
+                &bulk_cells,
+                Some(sim.t),
+            )?;
+            pvd.add_part(sim.t, 0, format!("fields/{name}"))?;
+        }
+        #[cfg(feature = "hdf5")]
+        let bulk_part = Part {
+            name: "bulk",
+            mesh: bulk_mesh,
+            point_data: &point_fields,
+            cell_data: &bulk_cells,
+        };
+        #[cfg(feature = "hdf5")]
+        let mut xdmf_done = false;
         // Fracture lines.
         let geo = &m.geo;
         if !geo.elems.is_empty() {
@@ -170,44 +224,69 @@ impl FieldWriter {
                     1
                 });
             }
-            let name = format!("fracture_{:04}.vtu", self.count);
-            write_vtu(
-                &self.dir.join(&name),
-                &VtuMesh {
-                    points: &pts,
-                    cells: &lines,
+            let frac_mesh = VtuMesh {
+                points: &pts,
+                cells: &lines,
+            };
+            let frac_points = [
+                Field {
+                    name: "aperture",
+                    data: FieldData::Scalar(&ap),
                 },
-                &[
-                    Field {
-                        name: "aperture",
-                        data: FieldData::Scalar(&ap),
-                    },
-                    Field {
-                        name: "p_f",
-                        data: FieldData::Scalar(&pf),
-                    },
-                    Field {
-                        name: "damage",
-                        data: FieldData::Scalar(&dmg),
-                    },
-                    Field {
-                        name: "slip",
-                        data: FieldData::Scalar(&slip),
-                    },
-                ],
-                &[
-                    Field {
-                        name: "wet",
-                        data: FieldData::Int(&wet),
-                    },
-                    Field {
-                        name: "failure",
-                        data: FieldData::Int(&failure),
-                    },
-                ],
-                Some(sim.t),
-            )?;
-            self.pvd.add_part(sim.t, 1, format!("fields/{name}"))?;
+                Field {
+                    name: "p_f",
+                    data: FieldData::Scalar(&pf),
+                },
+                Field {
+                    name: "damage",
+                    data: FieldData::Scalar(&dmg),
+                },
+                Field {
+                    name: "slip",
+                    data: FieldData::Scalar(&slip),
+                },
+            ];
+            let frac_cells = [
+                Field {
+                    name: "wet",
+                    data: FieldData::Int(&wet),
+                },
+                Field {
+                    name: "failure",
+                    data: FieldData::Int(&failure),
+                },
+            ];
+            if let Some(pvd) = self.pvd.as_mut() {
+                let name = format!("fracture_{:04}.vtu", self.count);
+                write_vtu(
+                    &self.dir.join(&name),
+                    &frac_mesh,
+                    &frac_points,
+                    &frac_cells,
+                    Some(sim.t),
+                )?;
+                pvd.add_part(sim.t, 1, format!("fields/{name}"))?;
+            }
+            #[cfg(feature = "hdf5")]
+            if let Some(x) = self.xdmf.as_mut() {
+                x.write_step(
+                    sim.t,
+                    &[
+                        Part {
+                            name: "fracture",
+                            mesh: frac_mesh,
+                            point_data: &frac_points,
+                            cell_data: &frac_cells,
+                        },
+                        bulk_part,
+                    ],
+                )?;
+                xdmf_done = true;
+            }
+        }
+        #[cfg(feature = "hdf5")]
+        if let (Some(x), false) = (self.xdmf.as_mut(), xdmf_done) {
+            x.write_step(sim.t, &[bulk_part])?;
         }
         self.count += 1;
         Ok(())

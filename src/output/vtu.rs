@@ -159,7 +159,7 @@ pub enum FieldData<'a> {
 }
 
 impl FieldData<'_> {
-    fn len(&self) -> usize {
+    pub(super) fn len(&self) -> usize {
         match self {
             FieldData::Scalar(v) => v.len(),
             FieldData::Vector2(v) => v.len(),
@@ -168,7 +168,7 @@ impl FieldData<'_> {
             FieldData::Int(v) => v.len(),
         }
     }
-    fn components(&self) -> usize {
+    pub(super) fn components(&self) -> usize {
         match self {
             FieldData::Scalar(_) | FieldData::Int(_) => 1,
             FieldData::Vector2(_) => 3,
@@ -189,7 +189,7 @@ impl FieldData<'_> {
         }
     }
     /// Flattened float values in VTK component layout (None for `Int`).
-    fn flat_f64(&self) -> Option<Vec<f64>> {
+    pub(super) fn flat_f64(&self) -> Option<Vec<f64>> {
         Some(match self {
             FieldData::Scalar(v) => v.to_vec(),
             FieldData::Vector2(v) => v.iter().flat_map(|a| [a[0], a[1], 0.0]).collect(),
@@ -335,7 +335,7 @@ pub fn vtu_string(
     Ok(s)
 }
 
-fn validate(
+pub(super) fn validate(
     path: &Path,
     mesh: &VtuMesh,
     point_data: &[Field],
