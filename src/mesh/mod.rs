@@ -1,7 +1,8 @@
 //! Meshes: Gmsh input, order elevation, uniform refinement and interface insertion.
 //!
 //! The pipeline of [`Mesh::build`] is
-//! 1. read the `.msh` file ([`gmsh::read_msh`]): nodes, elements, physical groups;
+//! 1. read the `.msh` file ([`gmsh::read_msh`]), or with the `hdf5` feature a meshio-written
+//!    `.xdmf` (`xdmf::read_xdmf`, the same [`RawMesh`]): nodes, elements, physical groups;
 //! 2. keep the triangles (regions = physical surfaces), orient them counter-clockwise, reject
 //!    zero-area or inverted (orientation differs inside one surface) triangles;
 //! 3. split every triangle into four `refine` times (linear meshes only), for refinement ladders;
@@ -16,6 +17,8 @@
 
 pub mod gmsh;
 pub mod interface;
+#[cfg(feature = "hdf5")]
+pub mod xdmf;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -81,6 +84,27 @@ pub struct Mesh {
     pub interfaces: InterfaceSet,
 }
 
+/// Reads a mesh file by its extension: `.xdmf` / `.xmf` (meshio XDMF, `hdf5` feature), anything
+/// else as a Gmsh `.msh`.
+pub fn read_mesh_file(path: &Path) -> Result<RawMesh, MeshError> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if matches!(ext.as_deref(), Some("xdmf" | "xmf")) {
+        #[cfg(feature = "hdf5")]
+        return xdmf::read_xdmf(path);
+        #[cfg(not(feature = "hdf5"))]
+        return Err(err(
+            path,
+            "XDMF mesh input needs the `hdf5` cargo feature, not built in",
+            Some(
+                "cargo build --release --features hdf5 (needs Debian libhdf5-dev), or use the .msh",
+            ),
+        ));
+    }
+    gmsh::read_msh(path)
+}
+
 fn err(path: &Path, msg: impl Into<String>, hint: Option<&str>) -> MeshError {
     MeshError {
         file: path.to_path_buf(),
@@ -116,7 +140,7 @@ impl Mesh {
     /// fracture path that is not a physical line or runs along the outer boundary, or line elements
     /// that are not edges of the triangulation.
     pub fn build(path: &Path, opts: &MeshOptions) -> Result<Mesh, MeshError> {
-        let raw = gmsh::read_msh(path)?;
+        let raw = read_mesh_file(path)?;
         Self::from_raw(&raw, opts)
     }
 

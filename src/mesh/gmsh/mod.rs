@@ -207,7 +207,7 @@ impl MeshError {
     }
 
     /// Adds a hint unless the error already has one.
-    fn or_hint(mut self, hint: impl Into<String>) -> MeshError {
+    pub(crate) fn or_hint(mut self, hint: impl Into<String>) -> MeshError {
         if self.hint.is_none() {
             self.hint = Some(hint.into());
         }
