@@ -46,8 +46,7 @@ const SHORT_KGD: [&str; 5] = [
 fn run_kgd(out: &Path, extra: &[&str]) -> Output {
     let mut sets: Vec<&str> = SHORT_KGD.to_vec();
     sets.extend_from_slice(extra);
-    let o = run("cases/kgd_toughness.toml", out, &sets);
-    o
+    run("cases/kgd_toughness.toml", out, &sets)
 }
 
 fn stderr(o: &Output) -> String {

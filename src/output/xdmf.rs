@@ -122,11 +122,14 @@ struct StepEntry {
     attrs: Vec<AttrEntry>,
 }
 
+/// Points and cells of a part, as last written.
+type MeshCopy = (Vec<[f64; 2]>, Vec<(CellKind, Vec<usize>)>);
+
 #[derive(Debug, Clone)]
 struct PartSeries {
     name: String,
     /// The last mesh written (points, cells), to write a new one only when it changes.
-    last: Option<(Vec<[f64; 2]>, Vec<(CellKind, Vec<usize>)>)>,
+    last: Option<MeshCopy>,
     meshes: Vec<MeshEntry>,
     steps: Vec<StepEntry>,
 }
@@ -526,7 +529,7 @@ mod tests {
         d
     }
 
-    fn sample() -> (Vec<[f64; 2]>, Vec<(CellKind, Vec<usize>)>) {
+    fn sample() -> MeshCopy {
         let pts = vec![
             [0.0, 0.0],
             [1.0, 0.0],
