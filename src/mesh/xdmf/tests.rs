@@ -271,3 +271,39 @@ fn missing_h5_or_dataset_is_an_error_naming_both_files() {
     assert!(e.contains("none.xdmf") && e.contains("cannot read"), "{e}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A plain `meshio.write` XDMF has no names: groups are then `line_TAG` etc., as documented.
+#[test]
+fn xdmf_without_names_uses_the_tag_fallback() {
+    use crate::mesh::{Mesh, MeshOptions};
+    let d = tmpdir("nonames");
+    let text = std::fs::read_to_string(root().join("meshes/kgd_half_coarse.xdmf")).unwrap();
+    let a = text.find("<Information").unwrap();
+    let b = text.find("</Information>").unwrap() + "</Information>".len();
+    let stripped = format!("{}{}", &text[..a], &text[b..]);
+    let x = d.join("kgd_half_coarse.xdmf");
+    std::fs::write(&x, stripped).unwrap();
+    std::fs::copy(root().join("meshes/kgd_half_coarse.h5"), d.join("kgd_half_coarse.h5")).unwrap();
+    let raw = read_xdmf(&x).unwrap();
+    assert!(raw.groups.iter().all(|g| g.name.is_empty()));
+    let crack = read_xdmf(&root().join("meshes/kgd_half_coarse.xdmf"))
+        .unwrap()
+        .group_by_name("crack")
+        .unwrap()
+        .tag;
+    let opts = MeshOptions {
+        order: 1,
+        refine: 0,
+        fracture_paths: vec![format!("line_{crack}")],
+    };
+    let m = Mesh::build(&x, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(!m.interfaces.elements.is_empty());
+    assert!(m.line_groups.iter().any(|g| g.name == format!("line_{crack}")));
+    let opts = MeshOptions {
+        fracture_paths: vec!["crack".into()],
+        ..opts
+    };
+    let e = Mesh::build(&x, &opts).unwrap_err().to_string();
+    assert!(e.contains("crack") && e.contains(&format!("line_{crack}")), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
