@@ -283,7 +283,11 @@ fn xdmf_without_names_uses_the_tag_fallback() {
     let stripped = format!("{}{}", &text[..a], &text[b..]);
     let x = d.join("kgd_half_coarse.xdmf");
     std::fs::write(&x, stripped).unwrap();
-    std::fs::copy(root().join("meshes/kgd_half_coarse.h5"), d.join("kgd_half_coarse.h5")).unwrap();
+    std::fs::copy(
+        root().join("meshes/kgd_half_coarse.h5"),
+        d.join("kgd_half_coarse.h5"),
+    )
+    .unwrap();
     let raw = read_xdmf(&x).unwrap();
     assert!(raw.groups.iter().all(|g| g.name.is_empty()));
     let crack = read_xdmf(&root().join("meshes/kgd_half_coarse.xdmf"))
@@ -298,12 +302,18 @@ fn xdmf_without_names_uses_the_tag_fallback() {
     };
     let m = Mesh::build(&x, &opts).unwrap_or_else(|e| panic!("{e}"));
     assert!(!m.interfaces.elements.is_empty());
-    assert!(m.line_groups.iter().any(|g| g.name == format!("line_{crack}")));
+    assert!(m
+        .line_groups
+        .iter()
+        .any(|g| g.name == format!("line_{crack}")));
     let opts = MeshOptions {
         fracture_paths: vec!["crack".into()],
         ..opts
     };
     let e = Mesh::build(&x, &opts).unwrap_err().to_string();
-    assert!(e.contains("crack") && e.contains(&format!("line_{crack}")), "{e}");
+    assert!(
+        e.contains("crack") && e.contains(&format!("line_{crack}")),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
