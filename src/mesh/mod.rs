@@ -653,3 +653,18 @@ fn refine(tm: &TriMesh) -> TriMesh {
         points: tm.points.clone(),
     }
 }
+
+#[cfg(all(test, not(feature = "hdf5")))]
+mod no_hdf5_tests {
+    #[test]
+    fn xdmf_mesh_without_the_feature_is_an_error_with_a_hint() {
+        let e = super::read_mesh_file(std::path::Path::new("meshes/kgd_half_coarse.xdmf"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("meshes/kgd_half_coarse.xdmf"), "{e}");
+        assert!(
+            e.contains("`hdf5` cargo feature") && e.contains("--features hdf5"),
+            "{e}"
+        );
+    }
+}
