@@ -335,7 +335,7 @@ fn run_inner(
             let mut fields = if opts.no_fields {
                 None
             } else {
-                Some(FieldWriter::new(out_dir).map_err(oerr)?)
+                Some(FieldWriter::new(out_dir, &sim.model.case.output.formats).map_err(oerr)?)
             };
             let met0 = fracture_metrics(&sim.model, &sim.x, &sim.hist);
             hist.write(&history_row(&sim, None, &met0)).map_err(oerr)?;
@@ -374,7 +374,16 @@ fn run_inner(
             let fields = if opts.no_fields {
                 None
             } else {
-                Some(FieldWriter::resume(out_dir, r.field_count, &r.field_entries).map_err(oerr)?)
+                Some(
+                    FieldWriter::resume(
+                        out_dir,
+                        &sim.model.case.output.formats,
+                        sim.counters.steps,
+                        r.field_count,
+                        &r.field_entries,
+                    )
+                    .map_err(oerr)?,
+                )
             };
             if !opts.quiet {
                 eprintln!(
