@@ -62,6 +62,7 @@ pub mod probes;
 pub mod run;
 pub mod solve;
 pub mod stability;
+pub mod stress;
 pub mod terms;
 pub mod verify;
 pub mod verify_poro;

@@ -59,6 +59,18 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Stiff and extreme scenes built from the shipped cases: converge or stop cleanly.
+    StressTest {
+        /// Short, coarse variants (the test suite runs these).
+        #[arg(long)]
+        quick: bool,
+        /// Only the scenes whose name contains this.
+        #[arg(long)]
+        only: Option<String>,
+        /// Output folder (default: out/stress, out/stress-quick with --quick).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Refinement ladder of a verification case: error against run time.
     Converge {
         /// Case file with a [verify] section.
@@ -151,6 +163,16 @@ fn main() -> ExitCode {
             out,
             sets,
         } => monofrac::verify::verify_command(&which, &cases, &out, &sets),
+        Cmd::StressTest { quick, only, out } => {
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from(if quick {
+                    "out/stress-quick"
+                } else {
+                    "out/stress"
+                })
+            });
+            monofrac::stress::stress_command(quick, only.as_deref(), &out)
+        }
         Cmd::Converge {
             case,
             levels,

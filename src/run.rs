@@ -432,7 +432,7 @@ fn run_inner(
             let mut on_step = |s: &Simulation, rep: &StepReport| {
                 let met = fracture_metrics(&s.model, &s.x, &s.hist);
                 pz_max = pz_max.max(met.process_zone_elements);
-                stability.check(&s.x, &s.x_prev, &s.hist.t_wet, s.t);
+                stability.check(&s.x, &s.hist.t_wet, s.t);
                 if write_err.is_none() {
                     match hist.write(&history_row(s, Some(rep), &met)) {
                         Ok(()) => history_rows += 1,

@@ -1,22 +1,25 @@
 //! Spurious-oscillation measures of a state, checked after every accepted step of a run and
 //! reported in `summary.json` (`stability`).
 //!
-//! - **p_f**: along the fracture network (pressure nodes joined by interface elements, wetted
-//!   nodes only) the fluid pressure of an injection has no interior extremum: it falls from the
-//!   injection point towards the tips. A *p_f extremum* is a wetted pressure node, not the
-//!   injection node and not an end of the wetted network, whose pressure exceeds all its wetted
-//!   neighbours', or is below all of them, by more than `TOL` of the pressure range on the
-//!   network.
-//! - **p_m**: the increment of the matrix pore pressure over one step obeys a maximum principle
-//!   away from sources: an interior node (not on the outer boundary, not on a fracture face,
-//!   whose neighbours share a triangle with it) that is a strict extremum of Δp_m over its
-//!   neighbours by more than `TOL` of the increment's range is a *p_m extremum*. The undrained
-//!   first step of a consolidation problem with an unstable element pair shows them at once
-//!   (Terzaghi without stabilisation: `tests/poro.rs`).
+//! - **p_f wiggles**: along the fracture network (pressure nodes joined by interface elements,
+//!   wetted nodes only) a node, not the injection node and not an end of the wetted network,
+//!   whose pressure exceeds all its wetted neighbours' (a maximum) or is below all of them (a
+//!   minimum) and that has a neighbour which is an extremum of the other kind. A lone extremum
+//!   (fluid rushing into a newly broken element) is transient physics; a maximum next to a
+//!   minimum is a wiggle.
+//! - **p_m extrema**: the matrix pore pressure has no interior extremum away from sources
+//!   (diffusion with Biot coupling in the shipped geometries, where the Mandel–Cryer peak lies
+//!   on a symmetry boundary): an interior node (not on the outer boundary, not on a fracture face)
+//!   whose p_m exceeds, or is below, all its neighbours' (nodes sharing a triangle). The
+//!   undrained first step of a consolidation problem with an unstable element pair overshoots
+//!   below the drained boundary and shows one at once (Terzaghi without stabilisation:
+//!   `tests/poro.rs`, and the control scene of `monofrac stress-test`).
 //!
-//! Physical extrema exist (a shut-in fracture re-distributing its pressure, a matrix with a
-//! pressure source inside), so the counts are a diagnostic, reported with the step where they
-//! were largest; `monofrac stress-test` flags scenes whose counts are nonzero.
+//! Extrema count when they stand out by more than `TOL` of the field's range over the set
+//! checked and by more than `FLOOR` of its magnitude (round-off in a uniform field does not).
+//! A scene with an interior matrix source (a Cryer sphere's centre) would have a physical p_m
+//! extremum: the counts are a diagnostic, reported with the time where they were largest;
+//! `monofrac stress-test` fails scenes whose counts are nonzero.
 
 use std::collections::BTreeSet;
 
@@ -24,8 +27,12 @@ use serde::Serialize;
 
 use crate::model::Model;
 
-/// Relative size beyond which an extremum counts (of the range of the field or increment).
+/// Relative size beyond which an extremum counts: of the range of the field (p_f) or of the
+/// increment (Δp_m) over the set checked, and at least `FLOOR` of the field's magnitude (so
+/// round-off in a field that is uniform, or an increment that is zero, does not count).
 pub const TOL: f64 = 1e-4;
+/// See [`TOL`].
+pub const FLOOR: f64 = 1e-6;
 
 /// Worst counts seen over a run.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -120,9 +127,9 @@ impl StabilityProbe {
         }
     }
 
-    /// Counts the extrema of the accepted state `x` (previous state `x_prev`, wetting times
-    /// `t_wet`) at time `t` and keeps the worst.
-    pub fn check(&mut self, x: &[f64], x_prev: &[f64], t_wet: &[f64], t: f64) {
+    /// Counts the extrema of the accepted state `x` (wetting times `t_wet`) at time `t` and
+    /// keeps the worst.
+    pub fn check(&mut self, x: &[f64], t_wet: &[f64], t: f64) {
         if x.iter().any(|v| !v.is_finite()) {
             self.report.nonfinite = true;
         }
@@ -131,7 +138,7 @@ impl StabilityProbe {
             self.report.pf_extrema = pf;
             self.report.pf_extrema_time_s = t;
         }
-        let pm = self.pm_extrema(x, x_prev);
+        let pm = self.pm_extrema(x);
         if pm > self.report.pm_extrema {
             self.report.pm_extrema = pm;
             self.report.pm_extrema_time_s = t;
@@ -149,8 +156,8 @@ impl StabilityProbe {
         if !(hi > lo) {
             return 0;
         }
-        let tol = TOL * (hi - lo);
-        let mut n = 0;
+        let tol = (TOL * (hi - lo)).max(FLOOR * lo.abs().max(hi.abs()));
+        let mut kind = vec![0i8; self.pf_var.len()];
         for k in 0..self.pf_var.len() {
             if !wet(k) || Some(k) == self.inj_pnode {
                 continue;
@@ -163,36 +170,83 @@ impl StabilityProbe {
             if nb.len() < 2 {
                 continue; // an end of the wetted network
             }
-            let pk = p(k);
-            if nb.iter().all(|&q| pk > q + tol) || nb.iter().all(|&q| pk < q - tol) {
-                n += 1;
+            kind[k] = extremum(p(k), &nb, tol);
+        }
+        let n = wiggles(&kind, |k| self.pf_adj[k].iter().copied(), "p_f");
+        if n > 0 && std::env::var_os("MONOFRAC_DEBUG").is_some() {
+            for k in (0..self.pf_var.len()).filter(|&k| wet(k)) {
+                eprintln!(
+                    "debug:   p_f node {k}: {:.9e} (neighbours {:?})",
+                    p(k),
+                    self.pf_adj[k]
+                );
             }
         }
         n
     }
 
-    fn pm_extrema(&self, x: &[f64], x_prev: &[f64]) -> usize {
+    fn pm_extrema(&self, x: &[f64]) -> usize {
         if self.pm_adj.is_empty() {
             return 0;
         }
-        let d = |v: usize| x[v] - x_prev[v];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (v, nb) in &self.pm_adj {
             for &w in nb.iter().chain(std::iter::once(v)) {
-                lo = lo.min(d(w));
-                hi = hi.max(d(w));
+                lo = lo.min(x[w]);
+                hi = hi.max(x[w]);
             }
         }
         if !(hi > lo) {
             return 0;
         }
-        let tol = TOL * (hi - lo);
-        self.pm_adj
-            .iter()
-            .filter(|(v, nb)| {
-                let dv = d(*v);
-                nb.iter().all(|&w| dv > d(w) + tol) || nb.iter().all(|&w| dv < d(w) - tol)
-            })
-            .count()
+        let tol = (TOL * (hi - lo)).max(FLOOR * lo.abs().max(hi.abs()));
+        let mut n = 0;
+        for (v, nb) in &self.pm_adj {
+            let nd: Vec<f64> = nb.iter().map(|&w| x[w]).collect();
+            if extremum(x[*v], &nd, tol) != 0 {
+                n += 1;
+                if std::env::var_os("MONOFRAC_DEBUG").is_some() {
+                    eprintln!(
+                        "debug: p_m extremum at variable {v}: {:.9e}, neighbours {nd:?}",
+                        x[*v]
+                    );
+                }
+            }
+        }
+        n
     }
+}
+
+/// +1 if `v` exceeds every neighbour value by more than `tol`, −1 if below all by more, else 0.
+fn extremum(v: f64, nb: &[f64], tol: f64) -> i8 {
+    if nb.iter().all(|&q| v > q + tol) {
+        1
+    } else if nb.iter().all(|&q| v < q - tol) {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Nodes that are an extremum next to an extremum of the other kind (a maximum beside a
+/// minimum): the signature of a wiggle. A lone extremum (the pressure drop's deepest point in a
+/// drainage boundary layer, the Mandel–Cryer peak) is physics and does not count.
+fn wiggles<I: Iterator<Item = usize>>(
+    kind: &[i8],
+    neighbours: impl Fn(usize) -> I,
+    what: &str,
+) -> usize {
+    let mut n = 0;
+    for (k, &t) in kind.iter().enumerate() {
+        if t != 0 && neighbours(k).any(|j| kind[j] == -t) {
+            n += 1;
+            if std::env::var_os("MONOFRAC_DEBUG").is_some() {
+                eprintln!(
+                    "debug: {what} wiggle at node/variable {k} ({})",
+                    if t > 0 { "max" } else { "min" }
+                );
+            }
+        }
+    }
+    n
 }
