@@ -115,16 +115,18 @@ fn main() -> ExitCode {
                             .collect::<Vec<_>>()
                             .join(", ")
                     };
-                    println!(
-                        "{}: {} steps, {} Newton iterations, {} factorizations, {:.2} s; {what}; mass balance {:.1e}; output in {}",
-                        s.case,
-                        s.counters.steps,
-                        s.counters.newton_iterations,
-                        s.counters.factorizations,
-                        s.wall_time_s,
-                        s.mass_balance_error,
-                        r.out_dir.display()
-                    );
+                    if monofrac::linalg::is_root() {
+                        println!(
+                            "{}: {} steps, {} Newton iterations, {} factorizations, {:.2} s; {what}; mass balance {:.1e}; output in {}",
+                            s.case,
+                            s.counters.steps,
+                            s.counters.newton_iterations,
+                            s.counters.factorizations,
+                            s.wall_time_s,
+                            s.mass_balance_error,
+                            r.out_dir.display()
+                        );
+                    }
                     Ok(())
                 }
                 Err(e) => Err((e.exit_code(), e.to_string())),
@@ -148,10 +150,14 @@ fn main() -> ExitCode {
             monofrac::converge::converge_command(&case, levels, start, refine, &out, &sets)
         }
     };
+    let root = monofrac::linalg::is_root();
+    monofrac::linalg::finalize();
     match res {
         Ok(()) => ExitCode::SUCCESS,
         Err((code, msg)) => {
-            eprintln!("error: {msg}");
+            if root {
+                eprintln!("error: {msg}");
+            }
             ExitCode::from(code as u8)
         }
     }

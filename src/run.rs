@@ -262,25 +262,40 @@ pub fn run_loaded(
     }
     let mut sim = Simulation::try_new(model, &opts.solver_options)
         .map_err(|e| RunError::Solver(format!("{}: {e}", case_path.display())))?;
+    // MPI (PETSc backend): every rank runs the simulation, rank 0 alone writes and reports.
+    let root = crate::linalg::is_root();
+    let opts = &RunOptions {
+        quiet: opts.quiet || !root,
+        no_fields: opts.no_fields || !root,
+        ..opts.clone()
+    };
     let oerr = |e: crate::output::vtu::OutputError| RunError::Output(e.to_string());
     let clusters: Vec<String> = if sim.model.inj_point.is_some() {
         vec!["c1".into()]
     } else {
         Vec::new()
     };
-    let mut hist = HistoryWriter::create(
-        &out_dir.join("history.csv"),
-        &clusters,
-        &extra_columns(&sim.model),
-    )
-    .map_err(oerr)?;
+    let mut hist = if root {
+        Some(
+            HistoryWriter::create(
+                &out_dir.join("history.csv"),
+                &clusters,
+                &extra_columns(&sim.model),
+            )
+            .map_err(oerr)?,
+        )
+    } else {
+        None
+    };
     let mut fields = if opts.no_fields {
         None
     } else {
         Some(FieldWriter::new(out_dir).map_err(oerr)?)
     };
     let met0 = fracture_metrics(&sim.model, &sim.x, &sim.hist);
-    hist.write(&history_row(&sim, None, &met0)).map_err(oerr)?;
+    if let Some(h) = hist.as_mut() {
+        h.write(&history_row(&sim, None, &met0)).map_err(oerr)?;
+    }
     if let Some(f) = fields.as_mut() {
         f.write(&sim).map_err(oerr)?;
     }
@@ -318,8 +333,8 @@ pub fn run_loaded(
             let mut on_step = |s: &Simulation, rep: &StepReport| {
                 let met = fracture_metrics(&s.model, &s.x, &s.hist);
                 pz_max = pz_max.max(met.process_zone_elements);
-                if write_err.is_none() {
-                    if let Err(e) = hist.write(&history_row(s, Some(rep), &met)) {
+                if let (None, Some(h)) = (&write_err, hist.as_mut()) {
+                    if let Err(e) = h.write(&history_row(s, Some(rep), &met)) {
                         write_err = Some(RunError::Output(e.to_string()));
                     }
                 }
@@ -375,7 +390,9 @@ pub fn run_loaded(
         failure.clone(),
         wall.elapsed().as_secs_f64(),
     );
-    write_summary(out_dir, &summary)?;
+    if root {
+        write_summary(out_dir, &summary)?;
+    }
     if !opts.no_fields && sim.model.case.output.figures {
         figures(out_dir, &sim, &snapshots).map_err(oerr)?;
     }

@@ -11,6 +11,24 @@ pub mod petsc;
 pub use faer_lu::FaerLu;
 
 use crate::case::LinearSolverKeys;
+use crate::dof::Field;
+
+/// Whether this process writes output and prints progress: always, except on the ranks other
+/// than 0 of an MPI run of the PETSc backend (every rank runs the whole simulation, see the
+/// `petsc` module).
+pub fn is_root() -> bool {
+    #[cfg(feature = "petsc")]
+    return petsc::rank() == 0;
+    #[cfg(not(feature = "petsc"))]
+    true
+}
+
+/// Releases process-wide solver resources before exit (`PetscFinalize`, so that `mpirun` sees a
+/// clean MPI exit). No solver may be used afterwards. A no-op without the `petsc` feature.
+pub fn finalize() {
+    #[cfg(feature = "petsc")]
+    petsc::finalize();
+}
 
 /// The solver a case asks for (`[linear_solver]`). `extra_options` are PETSc options from the
 /// command line (after `--`), applied after `linear_solver.petsc_options`.
@@ -70,4 +88,12 @@ pub trait LinearSolver {
     fn factor(&mut self, a: &CscRef<'_>) -> Result<(), LinearSolverError>;
     /// Overwrites `rhs` with the solution of the last factorized system.
     fn solve_in_place(&self, rhs: &mut [f64]) -> Result<(), LinearSolverError>;
+    /// The field of each unknown, given before `analyze` (block preconditioners use it).
+    fn set_field_layout(&mut self, dof_field: &[Field]) {
+        let _ = dof_field;
+    }
+    /// Krylov iterations of the last solve (`None` for a direct solver).
+    fn last_iterations(&self) -> Option<usize> {
+        None
+    }
 }

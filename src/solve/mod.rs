@@ -82,6 +82,8 @@ pub struct Counters {
     /// Newton iterations that reused the previous factorization (identical matrix).
     pub reused_factorizations: usize,
     pub line_search_backtracks: usize,
+    /// Krylov iterations over all linear solves (iterative PETSc KSP; 0 for direct solvers).
+    pub linear_iterations: usize,
 }
 
 /// What happened in one accepted step.
@@ -191,6 +193,7 @@ impl Simulation {
         let t0 = Instant::now();
         let settings = Settings::from_model(&model);
         let assembler = Assembler::new(&model.terms, &model.dofs);
+        solver.set_field_layout(&model.dofs.dof_field);
         solver.analyze(assembler.n, &assembler.col_ptr, &assembler.row_idx)?;
         let scale_col = model
             .dofs
@@ -513,6 +516,7 @@ impl Simulation {
                 });
             }
             self.timing.solve_s += ts.elapsed().as_secs_f64();
+            self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
             for i in 0..n {
                 dx[i] *= self.scale_col[i];
             }
