@@ -29,7 +29,13 @@ fn run(np: Option<usize>, out: &Path, backend: &str, petsc: &[&str]) -> Output {
     let mut cmd = match np {
         Some(n) => {
             let mut c = Command::new("mpirun");
-            c.args(["--allow-run-as-root", "--oversubscribe", "-np", &n.to_string(), exe]);
+            c.args([
+                "--allow-run-as-root",
+                "--oversubscribe",
+                "-np",
+                &n.to_string(),
+                exe,
+            ]);
             c
         }
         None => Command::new(exe),
@@ -86,7 +92,12 @@ fn summary(dir: &Path) -> serde_json::Value {
 
 /// Columns that are round-off or wall time, not the solution: the final Newton residuals (below
 /// the 1e-8 tolerance, their digits are noise), the mass-balance error (~1e-16) and timings.
-const NOISE: [&str; 4] = ["residual_u", "residual_pf", "mass_balance_error", "factor_s"];
+const NOISE: [&str; 4] = [
+    "residual_u",
+    "residual_pf",
+    "mass_balance_error",
+    "factor_s",
+];
 
 /// Largest difference of each solution column of two histories, relative to the column's
 /// largest magnitude; the histories must have the same steps.
@@ -99,7 +110,11 @@ fn max_rel_diff(a: &Path, b: &Path) -> Vec<(String, f64)> {
         .enumerate()
         .filter(|(_, h)| !NOISE.contains(&h.as_str()))
         .map(|(j, h)| {
-            let scale = ra.iter().map(|r| r[j].abs()).fold(0.0, f64::max).max(1e-300);
+            let scale = ra
+                .iter()
+                .map(|r| r[j].abs())
+                .fold(0.0, f64::max)
+                .max(1e-300);
             let d = ra
                 .iter()
                 .zip(&rb)
@@ -113,16 +128,18 @@ fn max_rel_diff(a: &Path, b: &Path) -> Vec<(String, f64)> {
 /// The worst column of `max_rel_diff`, asserted below `tol`.
 fn assert_same_history(a: &Path, b: &Path, tol: f64) {
     let d = max_rel_diff(a, b);
-    let worst = d.iter().cloned().fold((String::new(), 0.0), |w, x| {
-        if x.1 > w.1 {
-            x
-        } else {
-            w
-        }
-    });
+    let worst = d
+        .iter()
+        .cloned()
+        .fold((String::new(), 0.0), |w, x| if x.1 > w.1 { x } else { w });
     assert!(worst.1 <= tol, "worst column {worst:?} > {tol:e}: {d:?}");
     // The checked columns include the answer: half-length, pressure and apertures.
-    for c in ["half_length_m", "net_pressure_pa", "max_aperture_m", "inlet_aperture_m"] {
+    for c in [
+        "half_length_m",
+        "net_pressure_pa",
+        "max_aperture_m",
+        "inlet_aperture_m",
+    ] {
         assert!(d.iter().any(|(h, _)| h == c), "{c} not in history");
     }
 }
@@ -153,7 +170,7 @@ fn mumps_agrees_with_faer_on_kgd_toughness() {
 
 /// An iterative KSP on the saddle-point structure: FGMRES with a Schur-complement fieldsplit on
 /// the index sets `u` and `p` that monofrac hands to PETSc (u block by MUMPS, the Schur complement
-/// preconditioned by LU of A_pp - A_pu diag(A_uu)^-1 A_up). Solved to a relative residual of
+/// approximated by one LU solve with A_pp - A_pu diag(A_uu)^-1 A_up, so FGMRES iterates). Solved to a relative residual of
 /// 1e-10, inexact Newton takes the same iterates as the direct solvers up to that error,
 /// amplified by the conditioning (measured: same steps, 1e-11); 1e-6 allows for that.
 #[test]
@@ -173,10 +190,14 @@ fn fieldsplit_schur_gmres_converges_and_agrees_with_faer() {
         "full",
         "-pc_fieldsplit_schur_precondition",
         "selfp",
+        "-fieldsplit_u_ksp_type",
+        "preonly",
         "-fieldsplit_u_pc_type",
         "lu",
         "-fieldsplit_u_pc_factor_mat_solver_type",
         "mumps",
+        "-fieldsplit_p_ksp_type",
+        "preonly",
         "-fieldsplit_p_pc_type",
         "lu",
         "-fieldsplit_p_pc_factor_mat_solver_type",
@@ -190,7 +211,10 @@ fn fieldsplit_schur_gmres_converges_and_agrees_with_faer() {
         s["newton_iterations"].as_u64().unwrap(),
     );
     // Genuinely iterative: more than one Krylov iteration per Newton iteration on average.
-    assert!(its > 2 * newton, "{its} Krylov for {newton} Newton iterations");
+    assert!(
+        its > 2 * newton,
+        "{its} Krylov for {newton} Newton iterations"
+    );
     assert_same_history(&faer, &out, 1e-6);
 }
 

@@ -63,6 +63,9 @@ pub enum LinearSolverError {
     Setup(String),
     #[error("linear solve produced non-finite values")]
     NonFinite,
+    /// An iterative solver stopped without converging (reason and iteration count).
+    #[error("linear solver did not converge: {0}")]
+    NotConverged(String),
 }
 
 /// A square sparse matrix in compressed-column form, values in pattern order.

@@ -415,6 +415,8 @@ impl PetscKsp {
     pub fn new(case_options: &str, extra_options: &[String]) -> Result<Self, LinearSolverError> {
         init()?;
         let extra = join_options(extra_options);
+        // PETSc splits the string at blanks only: a multi-line TOML string's newlines become blanks.
+        let case_options = case_options.replace(char::is_whitespace, " ");
         let options = match (case_options.trim(), extra.trim()) {
             ("", "") => DEFAULT_OPTIONS.to_string(),
             (c, "") => c.to_string(),
@@ -744,8 +746,14 @@ impl LinearSolver for PetscKsp {
                 } else {
                     String::new()
                 };
-                return Err(ferr(format!(
-                    "PETSc KSP did not converge: {}{pc} after {its} iterations (options: {})",
+                // A failed preconditioner (a singular LU) is a failed factorization.
+                let err = if reason == -11 {
+                    LinearSolverError::Factor
+                } else {
+                    LinearSolverError::NotConverged
+                };
+                return Err(err(format!(
+                    "PETSc {}{pc} after {its} iterations (options: {})",
                     reason_name(reason),
                     self.options
                 )));
@@ -827,6 +835,28 @@ mod tests {
                 assert!((rhs[i] - x[i]).abs() < 1e-12, "{rhs:?}");
             }
         }
+    }
+
+    #[test]
+    fn command_line_words_with_blanks_are_quoted() {
+        let w = ["-ksp_type".to_string(), "gmres".into(), "-a b".into()];
+        assert_eq!(join_options(&w), "-ksp_type gmres \"-a b\"");
+    }
+
+    /// Case options over several lines (a TOML multi-line string) and command-line options
+    /// after them.
+    #[test]
+    fn case_options_then_command_line_options() {
+        let _g = PETSC.lock().unwrap_or_else(|e| e.into_inner());
+        let s = PetscKsp::new(
+            "-ksp_type gmres\n  -pc_type jacobi",
+            &["-ksp_rtol".into(), "1e-9".into()],
+        )
+        .unwrap();
+        assert_eq!(
+            s.options(),
+            "-ksp_type gmres   -pc_type jacobi -ksp_rtol 1e-9"
+        );
     }
 
     #[test]
