@@ -218,16 +218,36 @@ fn fieldsplit_schur_gmres_converges_and_agrees_with_faer() {
     assert_same_history(&faer, &out, 1e-6);
 }
 
-/// An unknown KSP type is refused before the run starts, with PETSc's message naming it.
+/// An unknown KSP type, after `--` or in the case's `linear_solver.petsc_options`, is refused
+/// before the run starts, with PETSc's message naming it.
 #[test]
 fn an_unknown_ksp_type_is_a_one_line_error() {
     let out = tmp("bad-type");
     let o = run(None, &out, "petsc", &["-ksp_type", "no_such_krylov"]);
-    let t = text(&o);
-    assert!(!o.status.success(), "{t}");
-    assert!(t.contains("no_such_krylov"), "{t}");
-    assert!(t.contains("KSPSetFromOptions"), "{t}");
-    assert!(!t.contains("panicked"), "{t}");
+    let from_case = Command::new(env!("CARGO_BIN_EXE_monofrac"))
+        .args(["run", "cases/kgd_toughness.toml", "-q", "--out"])
+        .arg(&out)
+        .args(["--set", "linear_solver.backend=\"petsc\""])
+        .args([
+            "--set",
+            "linear_solver.petsc_options=\"-pc_type no_such_pc\"",
+        ])
+        .current_dir(root())
+        .output()
+        .expect("run monofrac");
+    for (o, name) in [(o, "no_such_krylov"), (from_case, "no_such_pc")] {
+        let t = text(&o);
+        assert!(!o.status.success(), "{t}");
+        assert!(t.contains(name), "{t}");
+        assert!(t.contains("KSPSetFromOptions"), "{t}");
+        assert!(!t.contains("panicked"), "{t}");
+        // One line on stderr, no PETSc traceback.
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr).trim().lines().count(),
+            1,
+            "{t}"
+        );
+    }
 }
 
 /// A KSP that cannot converge (unpreconditioned GMRES, 3 iterations) makes every Newton
@@ -243,8 +263,18 @@ fn a_diverging_ksp_names_its_reason() {
     assert!(t.contains("KSP_DIVERGED_ITS"), "{t}");
     assert!(t.contains("after 3 iterations"), "{t}");
     assert!(!t.contains("panicked"), "{t}");
-    // The failure is recorded in the summary as well.
-    assert_eq!(summary(&out)["status"], "failed");
+    // The failure is recorded in the summary as well, with the iterations spent: 3 in each
+    // failed solve, one solve per attempt.
+    let s = summary(&out);
+    assert_eq!(s["status"], "failed");
+    let (its, newton) = (
+        s["linear_iterations"].as_u64().unwrap(),
+        s["newton_iterations"].as_u64().unwrap(),
+    );
+    assert!(
+        newton > 0 && its == 3 * newton,
+        "{its} Krylov, {newton} Newton: {s}"
+    );
 }
 
 /// `mpirun -np 2`: every rank assembles the same system and inserts its half of the rows;

@@ -28,8 +28,9 @@
 //! PETSc's defaults apply to what they leave out (`-ksp_type gmres` alone means GMRES + ILU on one
 //! rank). Each solver's options live under a prefix of its own (`monofrac1_`, pushed with
 //! `PetscOptionsPrefixPush`), so two solvers in one process (tests) do not see each other's
-//! options; `PETSC_OPTIONS` in the environment is still read but, lacking the prefix, reaches no
-//! monofrac solver. `-pc_type fieldsplit` gets two index sets from the unknowns' fields: `u`
+//! options. `PETSC_OPTIONS` in the environment is read by PetscInitialize: the place for
+//! process-wide options (`-log_view`, `-options_left`, which lists misspelt solver options under
+//! their prefix); a `-ksp_*` there lacks the prefix and reaches no monofrac solver. `-pc_type fieldsplit` gets two index sets from the unknowns' fields: `u`
 //! (displacements) and `p` (fracture and matrix pressures), e.g.
 //! `-pc_fieldsplit_type schur -fieldsplit_u_pc_type lu -fieldsplit_p_pc_type jacobi`.
 //!

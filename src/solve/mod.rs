@@ -507,7 +507,11 @@ impl Simulation {
                 dx[i] = -a.residual[i] * self.row_scale[i];
             }
             let ts = Instant::now();
-            if let Err(e) = self.solver.solve_in_place(&mut dx) {
+            let solved = self.solver.solve_in_place(&mut dx);
+            // Failed (iterative) solves count too: their time and iterations were spent.
+            self.timing.solve_s += ts.elapsed().as_secs_f64();
+            self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
+            if let Err(e) = solved {
                 return Err(NewtonFailure {
                     reason: e.to_string(),
                     res_u: ru,
@@ -515,8 +519,6 @@ impl Simulation {
                     res_m: rm,
                 });
             }
-            self.timing.solve_s += ts.elapsed().as_secs_f64();
-            self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
             for i in 0..n {
                 dx[i] *= self.scale_col[i];
             }
