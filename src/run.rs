@@ -318,6 +318,22 @@ fn run_inner(
     }
     let mut sim = Simulation::try_new(model, &opts.solver_options)
         .map_err(|e| RunError::Solver(format!("{}: {e}", case_path.display())))?;
+    // MPI (PETSc backend): every rank runs the simulation, rank 0 alone writes and reports.
+    let root = crate::linalg::is_root();
+    let opts = &RunOptions {
+        quiet: opts.quiet || !root,
+        no_fields: opts.no_fields || !root,
+        checkpoint_every: if root { opts.checkpoint_every } else { 0 },
+        ..opts.clone()
+    };
+    // ranks other than 0 write their (identical) history into a scratch folder, removed at the end
+    let scratch =
+        (!root).then(|| std::env::temp_dir().join(format!("monofrac-rank-{}", std::process::id())));
+    if let Some(d) = &scratch {
+        std::fs::create_dir_all(d)
+            .map_err(|e| RunError::Output(format!("{}: cannot create: {e}", d.display())))?;
+    }
+    let out_dir: &Path = scratch.as_deref().unwrap_or(out_dir);
     let oerr = |e: crate::output::vtu::OutputError| RunError::Output(e.to_string());
     let clusters: Vec<String> = if sim.model.inj_point.is_some() {
         vec!["c1".into()]
@@ -526,6 +542,9 @@ fn run_inner(
     );
     summary.stability = stability.report;
     write_summary(out_dir, &summary)?;
+    if let Some(d) = &scratch {
+        let _ = std::fs::remove_dir_all(d);
+    }
     if !opts.no_fields && sim.model.case.output.figures {
         figures(out_dir, &sim, &snapshots).map_err(oerr)?;
     }
