@@ -14,13 +14,20 @@ use crate::case::LinearSolverKeys;
 use crate::dof::Field;
 
 /// Whether this process writes output and prints progress: always, except on the ranks other
-/// than 0 of an MPI run of the PETSc backend (every rank runs the whole simulation, see the
-/// `petsc` module).
+/// than 0 of an MPI run (every rank runs the whole simulation, see the `petsc` module). The
+/// launcher's rank variable also counts, so a faer run started under `mpirun` (each rank
+/// solving the whole system alone) still has one writer.
 pub fn is_root() -> bool {
+    let launcher_rank = ["OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"]
+        .iter()
+        .find_map(|v| std::env::var(v).ok())
+        .and_then(|r| r.trim().parse::<u64>().ok())
+        .unwrap_or(0);
     #[cfg(feature = "petsc")]
-    return petsc::rank() == 0;
+    return launcher_rank == 0 && petsc::rank() == 0;
     #[cfg(not(feature = "petsc"))]
-    true
+    launcher_rank
+        == 0
 }
 
 /// Releases process-wide solver resources before exit (`PetscFinalize`, so that `mpirun` sees a
