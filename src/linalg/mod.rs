@@ -24,10 +24,10 @@ pub fn is_root() -> bool {
         .and_then(|r| r.trim().parse::<u64>().ok())
         .unwrap_or(0);
     #[cfg(feature = "petsc")]
-    return launcher_rank == 0 && petsc::rank() == 0;
+    let solver_rank = petsc::rank();
     #[cfg(not(feature = "petsc"))]
-    launcher_rank
-        == 0
+    let solver_rank = 0;
+    launcher_rank == 0 && solver_rank == 0
 }
 
 /// Releases process-wide solver resources before exit (`PetscFinalize`, so that `mpirun` sees a
