@@ -3,23 +3,12 @@
 //! stderr that starts with `error:`, names the file and the key or line, and says what is
 //! expected (a hint); never a panic.
 
+mod common;
+use common::{monofrac, root};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
 
 fn fixture(name: &str) -> PathBuf {
     root().join("tests/data/msh").join(name)
-}
-
-fn monofrac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_monofrac"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run monofrac")
 }
 
 /// A case that runs on the rectangle fixtures: a full crack with both wings around `inj`.

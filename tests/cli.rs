@@ -3,27 +3,10 @@
 //! and key or line with a non-zero exit code, never a panic. Run in release mode (`cargo test
 //! --release`): the debug build of faer is ~12x slower.
 
+mod common;
+use common::{monofrac, root, tmp};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn monofrac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_monofrac"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run monofrac")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("monofrac-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use std::process::Output;
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

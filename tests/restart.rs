@@ -3,29 +3,12 @@
 //! uninterrupted one: every history column but the wall-time one (`factor_s`) to 1e-10
 //! relative (the checkpoint keeps every f64 bit, so in practice the rows are identical).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::{monofrac, tmp};
+use std::path::Path;
+use std::process::Output;
 
 use monofrac::output::history::read_history;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn monofrac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_monofrac"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run monofrac")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("monofrac-restart-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn ok(o: &Output) {
     assert!(
@@ -71,6 +54,20 @@ fn assert_same_history(a: &Path, b: &Path, from: f64) {
     }
 }
 
+/// `monofrac run --restart CK --out OUT -q EXTRA...`.
+fn restart(ck: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        "--restart",
+        ck.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+    ];
+    args.extend(extra);
+    monofrac(&args)
+}
+
 fn checkpoint_time(ck: &Path) -> f64 {
     monofrac::checkpoint::Checkpoint::read(ck).unwrap().sim.t
 }
@@ -102,14 +99,7 @@ fn restarted_kgd_with_carter_leakoff_repeats_the_uninterrupted_run() {
 
     // into a new folder: history starts at the checkpoint
     let b = d.join("b");
-    ok(&monofrac(&[
-        "run",
-        "--restart",
-        ck.to_str().unwrap(),
-        "--out",
-        b.to_str().unwrap(),
-        "-q",
-    ]));
+    ok(&restart(&ck, &b, &[]));
     assert_same_history(&a, &b, t_ck);
 
     // into the interrupted run's own folder (default): rows after the checkpoint are rewritten
@@ -160,14 +150,7 @@ fn restarted_terzaghi_repeats_the_uninterrupted_run() {
     let ck = a.join("checkpoints/step_100.ckpt");
     let t_ck = checkpoint_time(&ck);
     let b = d.join("b");
-    ok(&monofrac(&[
-        "run",
-        "--restart",
-        ck.to_str().unwrap(),
-        "--out",
-        b.to_str().unwrap(),
-        "-q",
-    ]));
+    ok(&restart(&ck, &b, &[]));
     assert_same_history(&a, &b, t_ck);
 }
 
@@ -190,16 +173,7 @@ fn restart_extends_the_run_and_checks_the_case() {
     ));
     let ck = a.join("checkpoints/step_10.ckpt");
     let b = d.join("b");
-    ok(&monofrac(&[
-        "run",
-        "--restart",
-        ck.to_str().unwrap(),
-        "--out",
-        b.to_str().unwrap(),
-        "-q",
-        "--set",
-        "time.end=0.8",
-    ]));
+    ok(&restart(&ck, &b, &["--set", "time.end=0.8"]));
     let (_, cols) = read_history(&b.join("history.csv")).unwrap();
     let t_last = *cols[0].last().unwrap();
     assert!((t_last - 0.8).abs() < 1e-12, "ended at {t_last}");

@@ -384,30 +384,7 @@ fn write_f64(
     data: &[f64],
     cols: usize,
 ) -> Result<Item, OutputError> {
-    let (g, name) = parent_group(file, h5, path)?;
-    let rows = data.len().checked_div(cols).unwrap_or(0);
-    let res = if cols == 1 {
-        g.new_dataset_builder()
-            .with_data(data)
-            .create(name.as_str())
-    } else {
-        let view = ndarray::ArrayView2::from_shape((rows, cols), data)
-            .map_err(|e| OutputError::invalid(h5, format!("{path}: {e}")))?;
-        g.new_dataset_builder()
-            .with_data(view)
-            .create(name.as_str())
-    };
-    res.map_err(|e| h5err(h5, format!("writing {path}"), e))?;
-    Ok(Item {
-        data_type: "Float",
-        precision: 8,
-        dims: if cols == 1 {
-            vec![rows]
-        } else {
-            vec![rows, cols]
-        },
-        h5path: path.to_string(),
-    })
+    write_data(file, h5, path, data, cols, "Float")
 }
 
 fn write_int<T: h5::H5Type + Copy>(
@@ -416,6 +393,18 @@ fn write_int<T: h5::H5Type + Copy>(
     path: &str,
     data: &[T],
     cols: usize,
+) -> Result<Item, OutputError> {
+    write_data(file, h5, path, data, cols, "Int")
+}
+
+/// One dataset of `cols` columns (a vector when `cols == 1`), described for the XML.
+fn write_data<T: h5::H5Type + Copy>(
+    file: &h5::File,
+    h5: &Path,
+    path: &str,
+    data: &[T],
+    cols: usize,
+    data_type: &'static str,
 ) -> Result<Item, OutputError> {
     let (g, name) = parent_group(file, h5, path)?;
     let rows = data.len().checked_div(cols).unwrap_or(0);
@@ -432,7 +421,7 @@ fn write_int<T: h5::H5Type + Copy>(
     };
     res.map_err(|e| h5err(h5, format!("writing {path}"), e))?;
     Ok(Item {
-        data_type: "Int",
+        data_type,
         precision: std::mem::size_of::<T>() as u8,
         dims: if cols == 1 {
             vec![rows]
