@@ -833,6 +833,15 @@ impl Model {
     pub fn matrix_content(&self, x: &[f64]) -> f64 {
         self.poro.as_ref().map_or(0.0, |p| p.content(x))
     }
+
+    /// |Biot volume change| + |storage| of the matrix (m²): the scale of the fluid the matrix
+    /// exchanges even when the two cancel (undrained).
+    pub fn matrix_content_scale(&self, x: &[f64]) -> f64 {
+        self.poro.as_ref().map_or(0.0, |p| {
+            let (v, s) = p.content_parts(x);
+            v.abs() + s.abs()
+        })
+    }
 }
 
 /// Coordinates of an edge's nodes in line order (zeros where an order-1 edge has no middle).

@@ -10,13 +10,17 @@
 //! - **p_m extrema**: the matrix pore pressure has no interior extremum away from sources
 //!   (diffusion with Biot coupling in the shipped geometries, where the Mandel–Cryer peak lies
 //!   on a symmetry boundary): an interior node (not on the outer boundary, not on a fracture face)
-//!   whose p_m exceeds, or is below, all its neighbours' (nodes sharing a triangle). The
+//!   whose p_m exceeds, or is below, all its neighbours' (nodes sharing a triangle). In a scene
+//!   with fractures the deformation is a source too (α ∂ε_v/∂t, singular at a crack tip: the
+//!   undrained suction ahead of a propagating tip is a physical minimum), so there only p_m
+//!   *wiggles* count, as for p_f. The
 //!   undrained first step of a consolidation problem with an unstable element pair overshoots
 //!   below the drained boundary and shows one at once (Terzaghi without stabilisation:
 //!   `tests/poro.rs`, and the control scene of `monofrac stress-test`).
 //!
 //! Extrema count when they stand out by more than `TOL` of the field's range over the set
-//! checked and by more than `FLOOR` of its magnitude (round-off in a uniform field does not).
+//! checked and by more than `FLOOR` of the largest |p| seen so far in the run (round-off in a
+//! uniform or fully drained field does not count).
 //! A scene with an interior matrix source (a Cryer sphere's centre) would have a physical p_m
 //! extremum: the counts are a diagnostic, reported with the time where they were largest;
 //! `monofrac stress-test` fails scenes whose counts are nonzero.
@@ -27,9 +31,9 @@ use serde::Serialize;
 
 use crate::model::Model;
 
-/// Relative size beyond which an extremum counts: of the range of the field (p_f) or of the
-/// increment (Δp_m) over the set checked, and at least `FLOOR` of the field's magnitude (so
-/// round-off in a field that is uniform, or an increment that is zero, does not count).
+/// Relative size beyond which an extremum counts: of the range of the field over the set
+/// checked, and at least `FLOOR` of the largest |p| of the run (so round-off in a field that is
+/// uniform or drained to zero does not count).
 pub const TOL: f64 = 1e-4;
 /// See [`TOL`].
 pub const FLOOR: f64 = 1e-6;
@@ -54,6 +58,12 @@ pub struct StabilityProbe {
     pf_adj: Vec<Vec<usize>>,
     pf_var: Vec<usize>,
     inj_pnode: Option<usize>,
+    /// Largest |p_f| and |p_m| seen so far: the pressure scale of the run, for the round-off
+    /// floor (a fully drained matrix has p_m ≈ 0 and only round-off left).
+    pf_scale: f64,
+    pm_scale: f64,
+    /// Whether the scene has interface elements (then p_m is checked for wiggles only).
+    has_fractures: bool,
     /// For each interior p_m variable: its neighbours (p_m variables).
     pm_adj: Vec<(usize, Vec<usize>)>,
     pub report: StabilityReport,
@@ -122,6 +132,9 @@ impl StabilityProbe {
                 .collect(),
             pf_var,
             inj_pnode,
+            pf_scale: 0.0,
+            pm_scale: 0.0,
+            has_fractures: !m.geo.elems.is_empty(),
             pm_adj,
             report: StabilityReport::default(),
         }
@@ -145,7 +158,7 @@ impl StabilityProbe {
         }
     }
 
-    fn pf_extrema(&self, x: &[f64], t_wet: &[f64]) -> usize {
+    fn pf_extrema(&mut self, x: &[f64], t_wet: &[f64]) -> usize {
         let wet = |k: usize| t_wet.get(k).is_some_and(|t| t.is_finite());
         let p = |k: usize| x[self.pf_var[k]];
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -153,10 +166,11 @@ impl StabilityProbe {
             lo = lo.min(p(k));
             hi = hi.max(p(k));
         }
+        self.pf_scale = self.pf_scale.max(lo.abs()).max(hi.abs());
         if !(hi > lo) {
             return 0;
         }
-        let tol = (TOL * (hi - lo)).max(FLOOR * lo.abs().max(hi.abs()));
+        let tol = (TOL * (hi - lo)).max(FLOOR * self.pf_scale);
         let mut kind = vec![0i8; self.pf_var.len()];
         for k in 0..self.pf_var.len() {
             if !wet(k) || Some(k) == self.inj_pnode {
@@ -185,7 +199,7 @@ impl StabilityProbe {
         n
     }
 
-    fn pm_extrema(&self, x: &[f64]) -> usize {
+    fn pm_extrema(&mut self, x: &[f64]) -> usize {
         if self.pm_adj.is_empty() {
             return 0;
         }
@@ -196,10 +210,21 @@ impl StabilityProbe {
                 hi = hi.max(x[w]);
             }
         }
+        self.pm_scale = self.pm_scale.max(lo.abs()).max(hi.abs());
         if !(hi > lo) {
             return 0;
         }
-        let tol = (TOL * (hi - lo)).max(FLOOR * lo.abs().max(hi.abs()));
+        let tol = (TOL * (hi - lo)).max(FLOOR * self.pm_scale);
+        if self.has_fractures {
+            let mut kind = vec![0i8; x.len()];
+            let mut adj: Vec<&[usize]> = vec![&[]; x.len()];
+            for (v, nb) in &self.pm_adj {
+                let nd: Vec<f64> = nb.iter().map(|&w| x[w]).collect();
+                kind[*v] = extremum(x[*v], &nd, tol);
+                adj[*v] = nb;
+            }
+            return wiggles(&kind, |v| adj[v].iter().copied(), "p_m");
+        }
         let mut n = 0;
         for (v, nb) in &self.pm_adj {
             let nd: Vec<f64> = nb.iter().map(|&w| x[w]).collect();

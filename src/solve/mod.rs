@@ -885,10 +885,17 @@ impl Simulation {
 
     /// Relative mass-balance error of all the fluid in the model:
     /// |injected + boundary inflow − Δ(fracture) − Δ(matrix) − Carter leak-off| over the largest
-    /// of the injected volume, the boundary flow and the matrix content change.
+    /// of the injected volume, the boundary flow, the matrix content change and the size of the
+    /// matrix content's two parts (volume change and storage, which cancel when undrained).
     pub fn mass_balance_error(&self) -> f64 {
         let dm = self.matrix_volume();
-        let reference = self.injected.max(self.boundary_inflow.abs()).max(dm.abs());
+        // against the largest volume in the ledger; for the matrix, the size of its two parts
+        // (undrained they cancel and dm alone would be a near-zero reference)
+        let reference = self
+            .injected
+            .max(self.boundary_inflow.abs())
+            .max(dm.abs())
+            .max(self.model.matrix_content_scale(&self.x));
         if reference <= 0.0 {
             return 0.0;
         }

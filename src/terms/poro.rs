@@ -161,8 +161,16 @@ impl PoroElements {
     /// Change of the matrix fluid content ∫ (α ε_v + (p_m − p_m0)/M_b) dA between the reference
     /// state (u = 0, p_m = p_m0) and `x` (m² per m of height).
     pub fn content(&self, x: &[f64]) -> f64 {
+        let (v, s) = self.content_parts(x);
+        v + s
+    }
+
+    /// The two parts of the fluid content: the Biot volume change α ∫ ε_v and the storage
+    /// ∫ (p − p_ref)/M_b (m²). Undrained they cancel, so a balance is measured against the sum
+    /// of their sizes.
+    pub fn content_parts(&self, x: &[f64]) -> (f64, f64) {
         let nd = 2 * self.npe;
-        let mut c = 0.0;
+        let (mut c, mut st) = (0.0, 0.0);
         for t in 0..self.num_cells() {
             let q = self.q_of(t);
             let uv = &self.u_vars[t * nd..(t + 1) * nd];
@@ -175,11 +183,11 @@ impl PoroElements {
             let pv = self.p_vars[t];
             for k in 0..3 {
                 for l in 0..3 {
-                    c += self.s[t][k][l] * (x[pv[l]] - self.p0[t][l]);
+                    st += self.s[t][k][l] * (x[pv[l]] - self.p0[t][l]);
                 }
             }
         }
-        c
+        (c, st)
     }
 }
 
