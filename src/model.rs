@@ -136,10 +136,16 @@ impl Model {
     /// Mesh errors, and case/mesh mismatches (a boundary group or injection point missing from the
     /// mesh, an injection point off every fracture path, a traction on an internal line).
     pub fn new(case: Case) -> Result<Model, SetupError> {
-        let file = case.mesh.file.display().to_string();
+        // errors about case keys name the case file (the mesh file when the case has no source)
+        let mesh_name = case.mesh.file.display().to_string();
+        let file = if case.source.as_os_str().is_empty() {
+            mesh_name.clone()
+        } else {
+            case.source.display().to_string()
+        };
         let cerr = |message: String| SetupError::Case {
             file: file.clone(),
-            message,
+            message: message.replace("in the mesh", &format!("in the mesh {mesh_name}")),
         };
         let mesh = Mesh::build(
             &case.mesh.file,

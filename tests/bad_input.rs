@@ -263,7 +263,7 @@ fn cases() -> Vec<Bad> {
                 let t: Vec<&str> = l[i].split_whitespace().collect();
                 l[i] = format!("{} 1", t[..t.len() - 1].join(" "));
             }),
-            &["injection.point", "inj"],
+            &["case.toml", "injection.point", "inj"],
         ),
         // ---- case files ----
         Bad::case(
@@ -424,7 +424,7 @@ fn cases() -> Vec<Bad> {
         Bad::case(
             "missing injection group",
             |c| c.replace("point = \"inj\"", "point = \"perf1\""),
-            &["perf1"],
+            &["case.toml", "perf1", "rect_o1_v22.msh"],
         ),
         Bad::case(
             "missing fracture path group",
@@ -434,12 +434,12 @@ fn cases() -> Vec<Bad> {
                     "fracture_paths = [\"crak\"]",
                 )
             },
-            &["crak"],
+            &["rect_o1_v22.msh", "crak"],
         ),
         Bad::case(
             "missing boundary group",
             |c| c.replace("group = \"boundary\"", "group = \"outer\""),
-            &["outer"],
+            &["case.toml", "outer", "rect_o1_v22.msh"],
         ),
         Bad::case(
             "mesh file missing",
@@ -454,7 +454,7 @@ fn cases() -> Vec<Bad> {
                     "poisson_ratio = 0.25\npermeability = 1e-18\nbiot_modulus = 1e10",
                 ) + "[[regions]]\nname = \"granite\"\nyoungs_modulus = 20e9\n"
             },
-            &["granite"],
+            &["case.toml", "granite"],
         ),
         Bad::set(
             "--set without a value",

@@ -75,6 +75,9 @@ pub struct Case {
     #[serde(default)]
     pub output: Output,
     pub verify: Option<Verify>,
+    /// The file the case was read from (error messages name it); not a key.
+    #[serde(skip)]
+    pub source: PathBuf,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -527,6 +530,7 @@ impl Case {
             Case::deserialize(v).map_err(|e| cerr(format!("after --set: {}", e.message())))?
         };
         case.mesh.file = resolve(path, &case.mesh.file);
+        case.source = path.to_path_buf();
         case.validate().map_err(cerr)?;
         Ok(case)
     }
