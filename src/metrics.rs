@@ -21,6 +21,16 @@
 use crate::model::Model;
 use crate::terms::History;
 
+/// Median of a sample (the upper one of the two middle values for an even count); `None` when
+/// empty.
+pub fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    Some(v[v.len() / 2])
+}
+
 /// Metrics of one state.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct FractureMetrics {

@@ -121,14 +121,6 @@ pub struct Model {
     pub warnings: Vec<String>,
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
-
 impl Model {
     /// Builds the model of `case`.
     ///
@@ -170,7 +162,8 @@ impl Model {
             case.stress.shmax_azimuth_deg,
         );
         let geo0 = InterfaceGeometry::new(&mesh);
-        let h_frac = median(geo0.elems.iter().map(|g| g.length).collect());
+        let h_frac = crate::metrics::median(geo0.elems.iter().map(|g| g.length).collect())
+            .unwrap_or(f64::NAN);
         let n_nodes = mesh.nodes.len();
         let n_pnodes = if has_pf {
             mesh.interfaces.num_pnodes()
@@ -840,13 +833,12 @@ impl Model {
         self.poro.as_ref().map_or(0.0, |p| p.content(x))
     }
 
-    /// |Biot volume change| + |storage| of the matrix (m²): the scale of the fluid the matrix
-    /// exchanges even when the two cancel (undrained).
-    pub fn matrix_content_scale(&self, x: &[f64]) -> f64 {
-        self.poro.as_ref().map_or(0.0, |p| {
-            let (v, s) = p.content_parts(x);
-            v.abs() + s.abs()
-        })
+    /// The Biot volume change and the storage part of the matrix fluid content (m²; zeros
+    /// without matrix flow): undrained they cancel.
+    pub fn matrix_content_parts(&self, x: &[f64]) -> (f64, f64) {
+        self.poro
+            .as_ref()
+            .map_or((0.0, 0.0), |p| p.content_parts(x))
     }
 }
 

@@ -229,14 +229,6 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>) -> Vec<f64> {
     v
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[v.len() / 2]
-}
-
 /// Runs the case at `case_path` with overrides `sets` into `out_dir`.
 ///
 /// # Errors
@@ -345,7 +337,7 @@ fn run_inner(
     let mut snapshots = Vec::new();
     let mut pz_max = 0usize;
     let mut last_field_t = sim.t;
-    let (mut hist, mut fields, mut history_rows) = match resume {
+    let (mut hist, mut fields) = match resume {
         None => {
             let mut hist = HistoryWriter::create(&history_path, &clusters, &extra).map_err(oerr)?;
             let mut fields = if opts.no_fields {
@@ -358,7 +350,7 @@ fn run_inner(
             if let Some(f) = fields.as_mut() {
                 f.write(&sim).map_err(oerr)?;
             }
-            (hist, fields, 1usize)
+            (hist, fields)
         }
         Some((ck_path, ck)) => {
             sim.restore(ck.sim)
@@ -373,12 +365,10 @@ fn run_inner(
             let (mut hist, kept) =
                 HistoryWriter::resume(&history_path, &clusters, &extra, r.history_rows)
                     .map_err(oerr)?;
-            let mut rows = r.history_rows;
             if !kept {
                 // a new folder: the history starts at the checkpoint
                 let met = fracture_metrics(&sim.model, &sim.x, &sim.hist);
                 hist.write(&history_row(&sim, None, &met)).map_err(oerr)?;
-                rows = 1;
                 if !opts.quiet {
                     eprintln!(
                         "note: {} has no history up to the checkpoint; it starts at t = {:.6e} s",
@@ -409,7 +399,7 @@ fn run_inner(
                     sim.counters.steps
                 );
             }
-            (hist, fields, rows)
+            (hist, fields)
         }
     };
     // Stop times.
@@ -450,9 +440,8 @@ fn run_inner(
                 pz_max = pz_max.max(met.process_zone_elements);
                 stability.check(&s.x, &s.hist.t_wet, s.t);
                 if write_err.is_none() {
-                    match hist.write(&history_row(s, Some(rep), &met)) {
-                        Ok(()) => history_rows += 1,
-                        Err(e) => write_err = Some(RunError::Output(e.to_string())),
+                    if let Err(e) = hist.write(&history_row(s, Some(rep), &met)) {
+                        write_err = Some(RunError::Output(e.to_string()));
                     }
                 }
                 let step = s.counters.steps;
@@ -470,7 +459,7 @@ fn run_inner(
                         pz_max,
                         last_field_t,
                         fields.as_ref(),
-                        history_rows,
+                        hist.rows(),
                     );
                     if let Err(e) = save_checkpoint(s, case_path, out_dir, run) {
                         write_err = Some(RunError::Output(e));
@@ -510,7 +499,7 @@ fn run_inner(
                     pz_max,
                     last_field_t,
                     fields.as_ref(),
-                    history_rows,
+                    hist.rows(),
                 );
                 save_checkpoint(&sim, case_path, out_dir, run).map_err(RunError::Output)?;
             }
@@ -532,15 +521,15 @@ fn run_inner(
             eprintln!("debug: {line}");
         }
     }
-    let mut summary = build_summary(
+    let summary = build_summary(
         &sim,
         case_path,
         &snapshots,
         pz_max,
+        stability.report,
         failure.clone(),
         wall.elapsed().as_secs_f64(),
     );
-    summary.stability = stability.report;
     write_summary(out_dir, &summary)?;
     if let Some(d) = &scratch {
         let _ = std::fs::remove_dir_all(d);
@@ -605,13 +594,14 @@ fn build_summary(
     case_path: &Path,
     snaps: &[Snapshot],
     pz_max: usize,
+    stability: StabilityReport,
     failure: Option<String>,
     wall: f64,
 ) -> Summary {
     let m = &sim.model;
     let share = m.inj_point.as_ref().map_or(1.0, |p| p.share);
     let final_metrics = fracture_metrics(m, &sim.x, &sim.hist);
-    let median_dt = median(sim.dts.clone());
+    let median_dt = crate::metrics::median(sim.dts.clone()).unwrap_or(0.0);
     let mut timing = sim.timing.clone();
     timing.total_s = wall;
     Summary {
@@ -680,7 +670,7 @@ fn build_summary(
         final_metrics,
         snapshots: snaps.to_vec(),
         warnings: m.warnings.clone(),
-        stability: StabilityReport::default(),
+        stability,
     }
 }
 

@@ -44,7 +44,8 @@ pub struct StabilityReport {
     /// Largest number of p_f extrema in one accepted state, and the time of that state.
     pub pf_extrema: usize,
     pub pf_extrema_time_s: f64,
-    /// Largest number of p_m increment extrema in one step, and the time of that step.
+    /// Largest number of p_m extrema (wiggles, in scenes with fractures) in one accepted state,
+    /// and the time of that state.
     pub pm_extrema: usize,
     pub pm_extrema_time_s: f64,
     /// Whether any unknown was ever non-finite in an accepted state (never expected: Newton
@@ -64,8 +65,10 @@ pub struct StabilityProbe {
     pm_scale: f64,
     /// Whether the scene has interface elements (then p_m is checked for wiggles only).
     has_fractures: bool,
-    /// For each interior p_m variable: its neighbours (p_m variables).
-    pm_adj: Vec<(usize, Vec<usize>)>,
+    /// The interior p_m variables checked, and the neighbours (p_m variables sharing a
+    /// triangle) of every variable, indexed by variable (empty where not checked).
+    pm_interior: Vec<usize>,
+    pm_nb: Vec<Vec<usize>>,
     pub report: StabilityReport,
 }
 
@@ -82,7 +85,8 @@ impl StabilityProbe {
         }
         let pf_var = (0..np).map(|k| m.dofs.pf_var(k)).collect();
         let inj_pnode = (0..np).find(|&k| m.dist_inj[k] == 0.0);
-        let mut pm_adj = Vec::new();
+        let mut pm_interior = Vec::new();
+        let mut pm_nb = Vec::new();
         if m.poro.is_some() {
             let mesh = &m.mesh;
             let nv = m.dofs.n_vars();
@@ -119,9 +123,11 @@ impl StabilityProbe {
                     }
                 }
             }
+            pm_nb = vec![Vec::new(); nv];
             for (v, nb) in adj {
                 if !excluded[v] {
-                    pm_adj.push((v, nb.into_iter().collect()));
+                    pm_interior.push(v);
+                    pm_nb[v] = nb.into_iter().collect();
                 }
             }
         }
@@ -135,7 +141,8 @@ impl StabilityProbe {
             pf_scale: 0.0,
             pm_scale: 0.0,
             has_fractures: !m.geo.elems.is_empty(),
-            pm_adj,
+            pm_interior,
+            pm_nb,
             report: StabilityReport::default(),
         }
     }
@@ -200,12 +207,12 @@ impl StabilityProbe {
     }
 
     fn pm_extrema(&mut self, x: &[f64]) -> usize {
-        if self.pm_adj.is_empty() {
+        if self.pm_interior.is_empty() {
             return 0;
         }
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for (v, nb) in &self.pm_adj {
-            for &w in nb.iter().chain(std::iter::once(v)) {
+        for &v in &self.pm_interior {
+            for &w in self.pm_nb[v].iter().chain(std::iter::once(&v)) {
                 lo = lo.min(x[w]);
                 hi = hi.max(x[w]);
             }
@@ -215,30 +222,25 @@ impl StabilityProbe {
             return 0;
         }
         let tol = (TOL * (hi - lo)).max(FLOOR * self.pm_scale);
+        let mut kind = vec![0i8; self.pm_nb.len()];
+        for &v in &self.pm_interior {
+            let nd: Vec<f64> = self.pm_nb[v].iter().map(|&w| x[w]).collect();
+            kind[v] = extremum(x[v], &nd, tol);
+        }
         if self.has_fractures {
-            let mut kind = vec![0i8; x.len()];
-            let mut adj: Vec<&[usize]> = vec![&[]; x.len()];
-            for (v, nb) in &self.pm_adj {
-                let nd: Vec<f64> = nb.iter().map(|&w| x[w]).collect();
-                kind[*v] = extremum(x[*v], &nd, tol);
-                adj[*v] = nb;
-            }
-            return wiggles(&kind, |v| adj[v].iter().copied(), "p_m");
+            return wiggles(&kind, |v| self.pm_nb[v].iter().copied(), "p_m");
         }
-        let mut n = 0;
-        for (v, nb) in &self.pm_adj {
-            let nd: Vec<f64> = nb.iter().map(|&w| x[w]).collect();
-            if extremum(x[*v], &nd, tol) != 0 {
-                n += 1;
-                if std::env::var_os("MONOFRAC_DEBUG").is_some() {
-                    eprintln!(
-                        "debug: p_m extremum at variable {v}: {:.9e}, neighbours {nd:?}",
-                        x[*v]
-                    );
-                }
+        let debug = std::env::var_os("MONOFRAC_DEBUG").is_some();
+        let extrema = self.pm_interior.iter().filter(|&&v| kind[v] != 0);
+        if debug {
+            for &v in extrema.clone() {
+                eprintln!(
+                    "debug: p_m extremum at variable {v}: {:.9e}, neighbours {:?}",
+                    x[v], self.pm_nb[v]
+                );
             }
         }
-        n
+        extrema.count()
     }
 }
 

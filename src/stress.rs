@@ -18,6 +18,7 @@ use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
+use crate::metrics::median;
 use crate::output::history::read_history;
 use crate::output::plot::{line_plot, PlotSpec, Series, SeriesStyle};
 
@@ -34,7 +35,7 @@ pub struct Scene {
 }
 
 /// Result of one scene.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Default, Serialize)]
 pub struct SceneResult {
     pub name: String,
     pub what: String,
@@ -382,12 +383,19 @@ pub fn run_stress(
             args.push("--set".into());
             args.push(s.clone());
         }
+        // stderr goes to a file: a pipe read only after the exit would fill up and hang a
+        // chatty run (MONOFRAC_DEBUG)
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+        let err_path = dir.join("stderr.txt");
+        let err_file = std::fs::File::create(&err_path)
+            .map_err(|e| format!("{}: cannot create: {e}", err_path.display()))?;
         let t0 = Instant::now();
         let mut child = Command::new(exe)
             .args(&args)
             .current_dir(root)
             .stdout(Stdio::null())
-            .stderr(Stdio::piped())
+            .stderr(err_file)
             .spawn()
             .map_err(|e| format!("{}: cannot start: {e}", exe.display()))?;
         let mut timed_out = false;
@@ -404,11 +412,7 @@ pub fn run_stress(
             std::thread::sleep(Duration::from_millis(50));
         };
         let wall = t0.elapsed().as_secs_f64();
-        let mut stderr = String::new();
-        if let Some(mut e) = child.stderr.take() {
-            use std::io::Read;
-            let _ = e.read_to_string(&mut stderr);
-        }
+        let stderr = std::fs::read_to_string(&err_path).unwrap_or_default();
         let r = judge(
             sc,
             &dir,
@@ -447,23 +451,9 @@ fn judge(
     let mut r = SceneResult {
         name: sc.name.into(),
         what: sc.what.into(),
-        verdict: String::new(),
-        status: String::new(),
-        reason: String::new(),
         exit_code: code.unwrap_or(-1),
         wall_s: wall,
-        time_reached_s: 0.0,
-        time_end_s: 0.0,
-        steps: 0,
-        step_cuts: 0,
-        newton_median: 0.0,
-        newton_max: 0.0,
-        residual_u_max: 0.0,
-        residual_pf_max: 0.0,
-        residual_pm_max: 0.0,
-        mass_balance_max: 0.0,
-        pf_extrema: 0,
-        pm_extrema: 0,
+        ..Default::default()
     };
     let mut problems: Vec<String> = Vec::new();
     if timed_out {
@@ -495,12 +485,10 @@ fn judge(
         Ok((head, cols)) => {
             let col = |n: &str| head.iter().position(|h| h == n).map(|i| &cols[i]);
             if let Some(c) = col("newton_iters") {
-                let mut it: Vec<f64> = c.iter().skip(1).copied().collect();
-                it.sort_by(|a, b| a.total_cmp(b));
-                if !it.is_empty() {
-                    r.newton_median = it[it.len() / 2];
-                    r.newton_max = *it.last().unwrap();
-                }
+                // the first row is the initial state
+                let it: Vec<f64> = c.iter().skip(1).copied().collect();
+                r.newton_max = it.iter().copied().fold(0.0, f64::max);
+                r.newton_median = median(it).unwrap_or(0.0);
             }
             let max_abs =
                 |n: &str| col(n).map_or(0.0, |c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())));

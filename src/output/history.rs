@@ -66,6 +66,8 @@ pub const COLUMNS: [&str; 21] = [
 pub struct HistoryWriter {
     path: PathBuf,
     w: csv::Writer<BufWriter<File>>,
+    /// Data rows in the file (without the header).
+    rows: usize,
 }
 
 fn io(path: &Path, e: impl std::fmt::Display) -> OutputError {
@@ -96,6 +98,7 @@ impl HistoryWriter {
         Ok(HistoryWriter {
             path: path.to_path_buf(),
             w,
+            rows: 0,
         })
     }
 
@@ -139,6 +142,7 @@ impl HistoryWriter {
             HistoryWriter {
                 path: path.to_path_buf(),
                 w,
+                rows,
             },
             true,
         ))
@@ -172,7 +176,14 @@ impl HistoryWriter {
         rec.extend(r.cluster_lengths.iter().map(|&v| f(v)));
         rec.extend(r.extra.iter().map(|&v| f(v)));
         self.w.write_record(&rec).map_err(|e| io(&self.path, e))?;
-        self.w.flush().map_err(|e| io(&self.path, e))
+        self.w.flush().map_err(|e| io(&self.path, e))?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Data rows in the file.
+    pub fn rows(&self) -> usize {
+        self.rows
     }
 }
 

@@ -888,14 +888,15 @@ impl Simulation {
     /// of the injected volume, the boundary flow, the matrix content change and the size of the
     /// matrix content's two parts (volume change and storage, which cancel when undrained).
     pub fn mass_balance_error(&self) -> f64 {
-        let dm = self.matrix_volume();
         // against the largest volume in the ledger; for the matrix, the size of its two parts
-        // (undrained they cancel and dm alone would be a near-zero reference)
+        // (undrained they cancel and the content change alone would be a near-zero reference)
+        let (vol, storage) = self.model.matrix_content_parts(&self.x);
+        let dm = vol + storage - self.initial_matrix;
         let reference = self
             .injected
             .max(self.boundary_inflow.abs())
             .max(dm.abs())
-            .max(self.model.matrix_content_scale(&self.x));
+            .max(vol.abs() + storage.abs());
         if reference <= 0.0 {
             return 0.0;
         }
