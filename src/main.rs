@@ -47,7 +47,7 @@ enum Cmd {
     },
     /// Compare shipped verification cases with their analytic solutions.
     Verify {
-        /// Which: kgd (both vertices), kgd-toughness, kgd-viscosity, kgd-leakoff, terzaghi,
+        /// Which: kgd (both vertices), kgd-toughness, kgd-free (K vertex on a free path), kgd-viscosity, kgd-leakoff, terzaghi,
         /// mandel, poro (terzaghi and mandel).
         which: String,
         /// Folder holding the cases (default: cases/).

@@ -44,6 +44,14 @@ pub struct FractureMetrics {
     pub process_zone_elements: usize,
     pub process_zone_length_m: f64,
     pub network_length_m: f64,
+    /// Straight-line distance from the injection point to the farthest fully broken point
+    /// connected to it (the crack's extent whatever its path), and the broken length connected
+    /// to the injection point over it per wing (1 for a straight crack; the mesh bias of a free
+    /// path, whose crack zig-zags along element edges).
+    #[serde(default)]
+    pub chord_length_m: f64,
+    #[serde(default)]
+    pub tortuosity: f64,
     pub tensile_failures: usize,
     pub shear_failures: usize,
     /// Fluid content of the modelled fracture (m² per m of height).
@@ -91,7 +99,23 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
         m.inlet_pressure_pa = x[base + ip.pnode];
         m.net_pressure_pa = m.inlet_pressure_pa - ip.closure;
     }
-    if let Some(&(_, e)) = model.padj[ip.pnode].first() {
+    // the wings: the fully broken elements at the injection point, else the wetted ones (in a
+    // fracturable region the point is a node of many intact or merely damaged edges too)
+    let at_inj = |f: &dyn Fn(usize) -> bool| -> Vec<usize> {
+        model.padj[ip.pnode]
+            .iter()
+            .map(|&(_, e)| e)
+            .filter(|&e| f(e))
+            .collect()
+    };
+    let mut inj_elems = at_inj(&|e| broken(e));
+    if inj_elems.is_empty() {
+        inj_elems = at_inj(&|e| h.wet[e]);
+    }
+    if let Some(&e) = inj_elems
+        .first()
+        .or(model.padj[ip.pnode].first().map(|(_, e)| e))
+    {
         let k = if geo.elems[e].pnodes[0] == ip.pnode {
             0
         } else {
@@ -162,7 +186,24 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     m.half_length_m = tip;
     m.tip_length_m = front.max(tip);
     m.process_zone_length_m = (front - tip).max(0.0);
-    let wings = model.padj[ip.pnode].len().max(1) as f64;
+    let wings = inj_elems.len().max(1) as f64;
+    // chord and tortuosity of the broken network connected to the injection point
+    let x_inj = model.mesh.nodes[model.mesh.interfaces.pnode_base[ip.pnode]];
+    let mut connected_length = 0.0;
+    for e in 0..ne {
+        let g = &geo.elems[e];
+        if !(broken(e) && reached[g.pnodes[0]] && reached[g.pnodes[1]]) {
+            continue;
+        }
+        connected_length += g.length;
+        for k in 0..g.npt {
+            let d = ((g.x[k][0] - x_inj[0]).powi(2) + (g.x[k][1] - x_inj[1]).powi(2)).sqrt();
+            m.chord_length_m = m.chord_length_m.max(d);
+        }
+    }
+    if m.chord_length_m > 0.0 {
+        m.tortuosity = connected_length / wings / m.chord_length_m;
+    }
     if m.inlet_aperture_m > 0.0 {
         m.equivalent_length_m =
             4.0 * m.fracture_volume_model / wings / (std::f64::consts::PI * m.inlet_aperture_m);

@@ -119,6 +119,9 @@ pub struct Model {
     /// Point probes, located in the mesh.
     pub probes: Vec<crate::probes::Located>,
     pub warnings: Vec<String>,
+    /// Cohesive process-zone length over the interface element size (∞ without interfaces):
+    /// below ~2 the softening is unresolved and a failed step says so.
+    pub process_zone_elements: f64,
 }
 
 impl Model {
@@ -145,6 +148,7 @@ impl Model {
                 order: case.mesh.element_order,
                 refine: case.mesh.refine,
                 fracture_paths: case.mesh.fracture_paths.clone(),
+                fracturable_regions: case.mesh.fracturable_regions.clone(),
             },
         )?;
         let physics = physics::expand(&case);
@@ -348,6 +352,7 @@ impl Model {
         }
 
         // ---- cohesive law
+        let mut process_zone_elements = f64::INFINITY;
         let law = if mesh.interfaces.elements.is_empty() {
             None
         } else {
@@ -365,6 +370,7 @@ impl Model {
                 g_ic,
                 g_iic: co.fracture_energy_shear.unwrap_or(g_ic),
                 m: co.mixed_mode_exponent.unwrap_or(1.0),
+                viscosity: co.viscosity.unwrap_or(0.0),
             };
             let (d0, df) = law.mode_i_openings();
             if df <= d0 {
@@ -375,6 +381,7 @@ impl Model {
             }
             let lcz = law.process_zone_length(e_prime);
             let per_elem = lcz / h_frac;
+            process_zone_elements = per_elem;
             if per_elem < 2.0 {
                 warnings.push(format!(
                     "cohesive process zone under-resolved: l_cz = (π/8) E' G_c / σ_t² = {lcz:.4} m spans {per_elem:.2} interface elements (h = {h_frac:.4} m); the apparent toughness depends on the mesh (refine, or lower cohesive.tensile_strength)"
@@ -463,19 +470,28 @@ impl Model {
         if has_pf {
             let l0 = case.fracture.initial_length;
             let tol = 1e-3 * h_frac;
+            // The notch and the perforation open into the prescribed lines through the
+            // injection point; only without one do they open into a fracturable region's edges.
+            let ifs = &mesh.interfaces;
+            let at_inj = |e: usize| {
+                let pn = geo.elems[e].pnodes;
+                dist_inj[pn[0]].min(dist_inj[pn[1]]) == 0.0
+            };
+            let lines_at_inj = (0..ne).any(|e| ifs.on_line(e) && at_inj(e));
+            let notch_path = |e: usize| ifs.on_line(e) || !lines_at_inj;
             for e in 0..ne {
                 let pn = geo.elems[e].pnodes;
                 let far = dist_inj[pn[0]].max(dist_inj[pn[1]]);
                 let near = dist_inj[pn[0]].min(dist_inj[pn[1]]);
                 hydraulic[e] = far.is_finite();
-                if l0 > 0.0 && far <= l0 + tol {
+                if l0 > 0.0 && far <= l0 + tol && notch_path(e) {
                     hist0.damage[e] = [1.0; 3];
                     hist0.ratio[e] = [1.0; 3];
                     hist0.failure_shear[e] = [0.0; 3];
                     hist0.wet[e] = true;
                     omega0[e] = 1.0;
                 }
-                if near == 0.0 {
+                if near == 0.0 && notch_path(e) {
                     // the perforation opens into this interface: fluid acts on it from the start
                     perforated[e] = true;
                     hist0.wet[e] = true;
@@ -495,7 +511,11 @@ impl Model {
                 // p0 = −tn where it acts (notch, perforation): zero normal effective traction.
                 let tn_eff = tn * (1.0 - omega0[e]);
                 g.delta_init[q] = [ts / k_law, tn_eff / k_law];
-                closure_max = closure_max.max(-tn);
+                // the front-jump estimate concerns the path the fracture follows: the lines
+                // where there are any (a fracturable region has edges in every direction)
+                if mesh.interfaces.on_line(e) || mesh.interfaces.n_lines == 0 {
+                    closure_max = closure_max.max(-tn);
+                }
             }
         }
         // The fluid load on the crack faces jumps by p ≈ closure stress at the front, which lies
@@ -521,7 +541,14 @@ impl Model {
         }
         if has_pf {
             for i in 0..n_pnodes {
-                let e = padj[i].first().map(|&(_, e)| e).unwrap_or(0);
+                // the closure stress across a wetted element (the notch) where the node has one,
+                // else across a prescribed line, else across any of its elements
+                let pick =
+                    |f: &dyn Fn(usize) -> bool| padj[i].iter().map(|&(_, e)| e).find(|&e| f(e));
+                let e = pick(&|e| hist0.wet[e])
+                    .or_else(|| pick(&|e| mesh.interfaces.on_line(e)))
+                    .or_else(|| padj[i].first().map(|&(_, e)| e))
+                    .unwrap_or(0);
                 let g = &geo.elems[e];
                 let k = if g.pnodes[0] == i { 0 } else { 1 };
                 let t = traction(sigma0, g.n[k]);
@@ -810,6 +837,7 @@ impl Model {
             matrix_inflow_rate,
             probes: Vec::new(),
             warnings,
+            process_zone_elements,
         };
         model.probes = crate::probes::locate(&model, &model.case.probes).map_err(cerr)?;
         Ok(model)

@@ -190,12 +190,13 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         } else {
             Vec::new()
         },
-        extra: extra_values(sim, rep),
+        extra: extra_values(sim, rep, met),
     }
 }
 
 /// Names of the history columns after the per-cluster lengths: the matrix-flow volumes (scenes
-/// with p_m) and the probes.
+/// with p_m), the chord and tortuosity of a free path (scenes with fracturable regions) and the
+/// probes.
 pub fn extra_columns(m: &Model) -> Vec<String> {
     let mut v = Vec::new();
     if m.poro.is_some() {
@@ -209,11 +210,18 @@ pub fn extra_columns(m: &Model) -> Vec<String> {
             .map(String::from),
         );
     }
+    if has_regions(m) {
+        v.extend(["chord_length_m", "tortuosity"].map(String::from));
+    }
     v.extend(m.probes.iter().map(|p| p.name.clone()));
     v
 }
 
-fn extra_values(sim: &Simulation, rep: Option<&StepReport>) -> Vec<f64> {
+fn has_regions(m: &Model) -> bool {
+    m.mesh.interfaces.paths.len() > m.mesh.interfaces.n_lines
+}
+
+fn extra_values(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics) -> Vec<f64> {
     let m = &sim.model;
     let share = m.inj_point.as_ref().map_or(1.0, |p| p.share);
     let mut v = Vec::new();
@@ -224,6 +232,9 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>) -> Vec<f64> {
             sim.leaked_coupled / share,
             rep.map_or(0.0, |r| r.res_m),
         ]);
+    }
+    if has_regions(m) {
+        v.extend([met.chord_length_m, met.tortuosity]);
     }
     v.extend(m.probes.iter().map(|p| crate::probes::value(m, &sim.x, p)));
     v

@@ -285,6 +285,16 @@ pub fn scenes() -> Vec<Scene> {
             ]),
         ),
         s(
+            "tough-1e4-visc",
+            "as tough-1e4, damage viscosity 1e-3 s (Gao-Bower regularisation)",
+            K,
+            sets(&[
+                "cohesive.fracture_toughness=1e4",
+                "cohesive.tensile_strength=1e5",
+                "cohesive.viscosity=1e-3",
+            ]),
+        ),
+        s(
             "tough-1e8",
             "K_Ic = 1e8 Pa m^0.5 (no growth)",
             K,

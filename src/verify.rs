@@ -194,6 +194,7 @@ pub fn verify_command(
     let list: Vec<&str> = match which {
         "kgd" => vec!["kgd_toughness", "kgd_viscosity"],
         "kgd-toughness" | "kgd_toughness" => vec!["kgd_toughness"],
+        "kgd-free" | "kgd_free" => vec!["kgd_free"],
         "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
         "kgd-leakoff" | "kgd_leakoff" => vec!["kgd_leakoff"],
         "terzaghi" | "mandel" | "poro" => {
@@ -220,7 +221,7 @@ pub fn verify_command(
             return Err((
                 2,
                 format!(
-                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-viscosity, kgd-leakoff, terzaghi, mandel, poro)"
+                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-free, kgd-viscosity, kgd-leakoff, terzaghi, mandel, poro)"
                 ),
             ));
         }

@@ -130,6 +130,7 @@ pub fn verify_poro_case(
             order: case.mesh.element_order,
             refine: case.mesh.refine,
             fracture_paths: Vec::new(),
+            fracturable_regions: Vec::new(),
         },
     )
     .map_err(|e| (2, e.to_string()))?;

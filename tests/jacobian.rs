@@ -209,6 +209,13 @@ fn every_term_matches_finite_differences_p2() {
     check(2);
 }
 
+/// The cohesive term with a viscous damage (`cohesive.viscosity`, here η = Δt: the damage goes
+/// half way to its rate-independent value), on the same state.
+#[test]
+fn viscous_cohesive_term_matches_finite_differences() {
+    check_with(2, &["mesh.refine=2", "cohesive.viscosity=0.1"]);
+}
+
 /// The poroelastic terms (Biot coupling, storage, anisotropic Darcy with gravity) and the coupled
 /// leak-off exchange, on the same rich interface state with a varying pore pressure.
 #[test]

@@ -69,3 +69,39 @@ fn confining_stress_error_is_warned_about() {
         "stress.shmax_compressive=5e6".into()
     ]));
 }
+
+/// A fast injection (100× the shipped rate) drives the front several elements per step, where
+/// the secant tangent Newton falls back on while points switch branch is often not a descent
+/// direction. Newton then repeats the iteration with the consistent tangent instead of failing
+/// the step. Measured to t = 0.05 s (first step 2.5e-4 s): 138 steps and 26 rejected (every one
+/// "line search found no descent") before, 80 steps and 2 rejected after (docs/stability.md);
+/// the bound 5 leaves room for round-off-level changes of the path while failing clearly if the
+/// retry is lost.
+#[test]
+fn secant_without_descent_is_retried_with_the_consistent_tangent() {
+    let sets = [
+        "injection.rate=1e-1".to_string(),
+        "time.end=0.05".to_string(),
+        "time.output_times=[0.05]".to_string(),
+        "verify.times=[0.05]".to_string(),
+    ];
+    let case = Case::load(
+        Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/cases/kgd_toughness.toml"
+        )),
+        &sets,
+    )
+    .unwrap();
+    let mut sim = Simulation::new(Model::new(case).unwrap());
+    sim.advance_to(0.05, &mut |_, _| {}).unwrap();
+    let c = &sim.counters;
+    assert!(c.secant_retries > 0, "the retry path was not exercised");
+    assert!(
+        c.rejected_steps <= 5,
+        "{} steps rejected in {} ({} without descent)",
+        c.rejected_steps,
+        c.steps,
+        c.cuts_no_descent
+    );
+}

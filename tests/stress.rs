@@ -6,10 +6,12 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-/// Scenes that fail today, open in issue #7 (docs/stability.md): both show a p_f wiggle of
-/// ~1 % in the suction zone of the initial notch during the first steps when coupled leak-off
-/// ties the notch to an almost impermeable poroelastic matrix. Each must still fail only for
-/// that reason (no panic, no stall); when one is fixed, remove it here.
+/// Scenes that fail today, open in issue #7 (docs/stability.md, "What fails today"): both show
+/// a p_f minimum next to a maximum in the closed part of the initial notch during the first
+/// steps, where the coupled leak-off exchange with an almost impermeable matrix is the only
+/// source and the residual conductance the only outflow (a two-node physical bump the check
+/// cannot tell from a wiggle). Each must still fail only for that reason (no panic, no stall);
+/// when one is fixed, remove it here.
 const KNOWN_FAILURES: [&str; 2] = ["perm-1e-22-kgd", "coupled-nu-0.495"];
 
 #[test]

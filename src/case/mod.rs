@@ -94,6 +94,10 @@ pub struct MeshKeys {
     /// Physical lines along which cohesive interfaces are inserted.
     #[serde(default)]
     pub fracture_paths: Vec<String>,
+    /// Physical surfaces in which cohesive interfaces are inserted on every internal edge, so
+    /// fractures choose their own paths along the mesh edges (FDEM style).
+    #[serde(default)]
+    pub fracturable_regions: Vec<String>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -296,6 +300,13 @@ pub struct Cohesive {
     pub stiffness: Option<f64>,
     /// Default 1000: the artificial compliance of intact interfaces is ~1/factor of the bulk's.
     pub stiffness_factor: Option<f64>,
+    /// Viscous regularisation time η (s) of the damage, default 0 (rate-independent). A
+    /// process zone smaller than an element snaps open within one element, which an implicit
+    /// solver cannot follow; with η > 0 the damage lags its rate-independent value by
+    /// `dt/(η + dt)` per step, and the step succeeds once dt is cut to ~η. η must be small
+    /// against δ_0/δ̇ (δ_0 = σ_t/k), the time a point takes from onset to half damage, not
+    /// just against the run's time scale (docs/stability.md measures its effect).
+    pub viscosity: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
@@ -706,6 +717,9 @@ impl Case {
         if let Some(v) = co.fracture_energy_shear {
             c.pos("cohesive.fracture_energy_shear", v);
         }
+        if let Some(v) = co.viscosity {
+            c.nonneg("cohesive.viscosity", v);
+        }
         if let Some(v) = co.mixed_mode_exponent {
             c.range("cohesive.mixed_mode_exponent", v, 0.2, 10.0, true);
         }
@@ -715,7 +729,7 @@ impl Case {
         if let Some(v) = co.stiffness_factor {
             c.range("cohesive.stiffness_factor", v, 1.0, 1e8, true);
         }
-        if !self.mesh.fracture_paths.is_empty() {
+        if !self.mesh.fracture_paths.is_empty() || !self.mesh.fracturable_regions.is_empty() {
             if co.tensile_strength.is_none() {
                 c.missing("cohesive.tensile_strength");
             }

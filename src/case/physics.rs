@@ -19,7 +19,8 @@ pub fn expand(case: &Case) -> Physics {
     if case.bc.iter().any(|b| b.traction.is_some()) {
         terms.push("boundary_traction");
     }
-    let fractures = !case.mesh.fracture_paths.is_empty();
+    let fractures =
+        !case.mesh.fracture_paths.is_empty() || !case.mesh.fracturable_regions.is_empty();
     if fractures {
         terms.push("cohesive");
     }

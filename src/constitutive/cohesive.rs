@@ -36,6 +36,10 @@ pub struct CohesiveLaw {
     pub g_iic: f64,
     /// Power-law exponent m.
     pub m: f64,
+    /// Viscous regularisation time η (s) of the damage (Gao & Bower 2004; Abaqus' cohesive
+    /// "viscosity"): backward Euler on `dD/dt = (D_trial − D)/η` over a step Δt gives
+    /// `D = D_old + Δt/(η + Δt) · (D_trial − D_old)` while loading. 0: rate-independent.
+    pub viscosity: f64,
 }
 
 /// Response of the law at one integration point.
@@ -113,6 +117,21 @@ impl CohesiveLaw {
     /// As [`CohesiveLaw::respond`]; with `secant` the tangent omits `∂D/∂δ` (the secant
     /// stiffness), which Newton uses while the loading pattern of the points is still changing.
     pub fn respond_with(&self, ds: f64, dn: f64, d_old: f64, secant: bool) -> CohesiveResponse {
+        self.respond_dt(ds, dn, d_old, secant, f64::INFINITY)
+    }
+
+    /// As [`CohesiveLaw::respond_with`] at the end of a step of length `dt` (s): with a
+    /// viscosity η > 0 the damage moves only the fraction `dt/(η + dt)` of the way to its
+    /// rate-independent value in one step, so a softening point that would snap (a process
+    /// zone smaller than an element) is followed in time instead of failing Newton.
+    pub fn respond_dt(
+        &self,
+        ds: f64,
+        dn: f64,
+        d_old: f64,
+        secant: bool,
+        step: f64,
+    ) -> CohesiveResponse {
         let s = D2::from_re(ds).derivative(0);
         let n = D2::from_re(dn).derivative(1);
         let (dt, ratio, shear_share, d0m, dfm) = self.trial(s, n);
@@ -125,6 +144,16 @@ impl CohesiveLaw {
             }
         } else {
             D2::from(d_old)
+        };
+        let dmg = if self.viscosity > 0.0 && dmg.re() > d_old {
+            let f = if step.is_finite() {
+                step / (self.viscosity + step)
+            } else {
+                1.0
+            };
+            (dmg - d_old) * f + d_old
+        } else {
+            dmg
         };
         // Secant mode: the damage (and everything derived from it) is frozen at its value, so
         // the tangent is the secant stiffness (1 − D) k — positive, robust far from the solution.
@@ -168,6 +197,7 @@ mod tests {
             g_ic: 100.0,
             g_iic: 250.0,
             m: 1.0,
+            viscosity: 0.0,
         }
     }
 
@@ -274,5 +304,46 @@ mod tests {
         }
         assert!(d == 1.0);
         assert!((w - gc).abs() < 2e-3 * gc, "W = {w}, G_c = {gc}");
+    }
+
+    #[test]
+    fn viscous_damage_lags_by_dt_over_eta_and_keeps_an_exact_tangent() {
+        let mut l = law();
+        let (d0, df) = l.mode_i_openings();
+        let mid = 0.5 * (d0 + df);
+        let inviscid = l.respond(0.0, mid, 0.0).damage;
+        l.viscosity = 1e-3;
+        // one step of dt = η: half way (backward Euler on dD/dt = (D_trial − D)/η)
+        let r = l.respond_dt(0.0, mid, 0.0, false, 1e-3);
+        assert!((r.damage - 0.5 * inviscid).abs() < 1e-12 * inviscid);
+        // repeated steps at the same opening relax to the rate-independent damage
+        let mut d = 0.0;
+        for _ in 0..60 {
+            d = l.respond_dt(0.0, mid, d, false, 1e-3).damage;
+        }
+        assert!((d - inviscid).abs() < 1e-12, "{d} vs {inviscid}");
+        // unloading never heals, and a huge step recovers the rate-independent law
+        assert_eq!(l.respond_dt(0.0, 0.5 * mid, 0.99, false, 1e-3).damage, 0.99);
+        let big = l.respond_dt(0.0, mid, 0.0, false, 1e9).damage;
+        assert!((big - inviscid).abs() < 1e-9);
+        // consistent tangent on the viscous loading branch against central differences
+        for &(ds, dn, dold, dt) in &[(0.0, mid, 0.0, 2e-4), (0.1 * df, 0.4 * df, 0.1, 5e-3)] {
+            let r = l.respond_dt(ds, dn, dold, false, dt);
+            assert!(r.damage > dold, "loading branch");
+            let h = 1e-7 * (ds + dn);
+            for j in 0..2 {
+                let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
+                let p = l.respond_dt(ds + ps, dn + pn, dold, false, dt).traction;
+                let m = l.respond_dt(ds - ps, dn - pn, dold, false, dt).traction;
+                for i in 0..2 {
+                    let fd = (p[i] - m[i]) / (2.0 * h);
+                    assert!(
+                        (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
+                        "dT{i}/dδ{j} exact {} fd {fd}",
+                        r.tangent[i][j]
+                    );
+                }
+            }
+        }
     }
 }

@@ -36,13 +36,20 @@ pub struct InterfaceSet {
     pub elements: Vec<InterfaceElement>,
     /// Base (pre-split) node of each pressure node.
     pub pnode_base: Vec<usize>,
-    /// Names of the fracture paths.
+    /// Names of the fracture paths: the prescribed lines, then the fracturable regions.
     pub paths: Vec<String>,
+    /// Number of prescribed lines at the head of `paths` (the rest are fracturable regions).
+    pub n_lines: usize,
 }
 
 impl InterfaceSet {
     pub fn num_pnodes(&self) -> usize {
         self.pnode_base.len()
+    }
+
+    /// Whether element `e` lies on a prescribed line (not generated in a fracturable region).
+    pub fn on_line(&self, e: usize) -> bool {
+        self.elements[e].path < self.n_lines
     }
 
     /// The pressure node sitting at base node `base`, if any.
@@ -59,8 +66,13 @@ fn find(parent: &mut [usize], mut i: usize) -> usize {
     i
 }
 
-/// Splits the nodes of `mesh` along the named line groups and creates the interface elements.
-pub(super) fn insert(mesh: &mut Mesh, paths: &[String]) -> Result<(), MeshError> {
+/// Splits the nodes of `mesh` along the named line groups and on every internal edge of the named
+/// surfaces, and creates the interface elements.
+pub(super) fn insert(
+    mesh: &mut Mesh,
+    paths: &[String],
+    regions: &[String],
+) -> Result<(), MeshError> {
     let e = |msg: String, hint: &str| MeshError {
         file: mesh.source.clone(),
         location: Location::None,
@@ -101,6 +113,9 @@ pub(super) fn insert(mesh: &mut Mesh, paths: &[String]) -> Result<(), MeshError>
         }
         names.push(name.clone());
     }
+    let n_lines = names.len();
+    let region_edges = region_edges(mesh, regions, paths.len())?;
+    names.extend(regions.iter().cloned());
     let mut edge_is_path: HashMap<(usize, usize), usize> = HashMap::new();
     for (i, (_, n)) in path_edges.iter().enumerate() {
         if edge_is_path
@@ -115,6 +130,14 @@ pub(super) fn insert(mesh: &mut Mesh, paths: &[String]) -> Result<(), MeshError>
                 ),
                 "fracture paths may meet at points but must not overlap",
             ));
+        }
+    }
+    // Fracturable regions: every internal edge not already on a prescribed line.
+    for (pi, n) in region_edges {
+        let key = (n[0].min(n[1]), n[0].max(n[1]));
+        if let std::collections::hash_map::Entry::Vacant(v) = edge_is_path.entry(key) {
+            v.insert(path_edges.len());
+            path_edges.push((pi, n));
         }
     }
     // Triangles around each node (corner nodes only).
@@ -265,6 +288,63 @@ pub(super) fn insert(mesh: &mut Mesh, paths: &[String]) -> Result<(), MeshError>
         elements,
         pnode_base,
         paths: names,
+        n_lines,
     };
     Ok(())
+}
+
+/// The internal edges of the named surfaces — both triangles in one of them — as
+/// `(path index, [a, b, mid])` with path indices from `first`, in triangle order.
+fn region_edges(
+    mesh: &Mesh,
+    regions: &[String],
+    first: usize,
+) -> Result<Vec<(usize, [usize; 3])>, MeshError> {
+    let npe = mesh.npe();
+    let mut which = vec![usize::MAX; mesh.regions.len()];
+    for (i, name) in regions.iter().enumerate() {
+        let r = mesh
+            .regions
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| MeshError {
+                file: mesh.source.clone(),
+                location: Location::None,
+                message: format!(
+                    "fracturable region '{name}' is not a physical surface of the mesh"
+                ),
+                hint: Some(format!(
+                    "physical surfaces in the file: {}",
+                    mesh.regions.join(", ")
+                )),
+            })?;
+        which[r] = i;
+    }
+    // edge (min, max) → (first triangle's region slot, nodes, count of fracturable triangles)
+    let mut edges: HashMap<(usize, usize), (usize, [usize; 3], usize)> = HashMap::new();
+    let mut order = Vec::new();
+    for t in 0..mesh.num_cells() {
+        let slot = which[mesh.cell_region[t]];
+        if slot == usize::MAX {
+            continue;
+        }
+        let c = &mesh.cells[t * npe..(t + 1) * npe];
+        for (i, j, m) in [(0, 1, 3), (1, 2, 4), (2, 0, 5)] {
+            let (a, b) = (c[i], c[j]);
+            let mid = if npe == 6 { c[m] } else { usize::MAX };
+            let key = (a.min(b), a.max(b));
+            let ent = edges.entry(key).or_insert_with(|| {
+                order.push(key);
+                (slot, [a, b, mid], 0)
+            });
+            ent.2 += 1;
+        }
+    }
+    Ok(order
+        .into_iter()
+        .filter_map(|k| {
+            let (slot, n, count) = edges[&k];
+            (count == 2).then_some((first + slot, n))
+        })
+        .collect())
 }

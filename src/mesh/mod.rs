@@ -36,6 +36,9 @@ pub struct MeshOptions {
     pub refine: usize,
     /// Names of physical lines along which interfaces are inserted.
     pub fracture_paths: Vec<String>,
+    /// Names of physical surfaces in which interfaces are inserted on every internal edge
+    /// (FDEM style: the fracture chooses its path among the mesh edges).
+    pub fracturable_regions: Vec<String>,
 }
 
 /// An edge of a physical line group, after interface insertion.
@@ -284,7 +287,7 @@ impl Mesh {
         };
         mesh.regions = region_names(raw, &tm);
         mesh.attach_edges_to_triangles()?;
-        interface::insert(&mut mesh, &opts.fracture_paths)?;
+        interface::insert(&mut mesh, &opts.fracture_paths, &opts.fracturable_regions)?;
         Ok(mesh)
     }
 

@@ -84,6 +84,21 @@ pub struct Counters {
     pub line_search_backtracks: usize,
     /// Krylov iterations over all linear solves (iterative PETSc KSP; 0 for direct solvers).
     pub linear_iterations: usize,
+    /// Rejected steps by reason: the tip advanced more than `time.max_tip_advance_elements`,
+    /// Newton ran out of iterations, the line search found no descent, anything else (linear
+    /// solver failure, non-finite residual).
+    #[serde(default)]
+    pub cuts_tip_advance: usize,
+    #[serde(default)]
+    pub cuts_max_iterations: usize,
+    #[serde(default)]
+    pub cuts_no_descent: usize,
+    #[serde(default)]
+    pub cuts_other: usize,
+    /// Newton iterations repeated with the consistent tangent because the secant direction
+    /// was not a descent direction.
+    #[serde(default)]
+    pub secant_retries: usize,
 }
 
 /// What happened in one accepted step.
@@ -181,6 +196,13 @@ pub struct Simulation {
     step_boundary_inflow: f64,
     /// Position of the damage front (distance from the injection point) at `t`.
     pub front: f64,
+    /// Interface elements whose fluid terms (flow, storage, pressure load) are assembled in the
+    /// next step, and the pressure nodes they touch (the others are held by `dry_pressure`).
+    /// On prescribed lines: every element connected to an injection point. In fracturable
+    /// regions: the wetted elements and the ring of intact ones touching their pressure nodes,
+    /// into which the fluid front can advance within a step (intact rock does not conduct).
+    pub active: Vec<bool>,
+    pub pnode_active: Vec<bool>,
     scale_col: Vec<f64>,
     row_scale: Vec<f64>,
     /// Scaled Jacobian values of the current factorization.
@@ -259,6 +281,8 @@ impl Simulation {
             boundary_inflow: 0.0,
             step_boundary_inflow: 0.0,
             front: 0.0,
+            active: Vec::new(),
+            pnode_active: Vec::new(),
             scale_col,
             row_scale: vec![1.0; n],
             factored_values: Vec::new(),
@@ -266,10 +290,11 @@ impl Simulation {
             debug_flags: None,
         };
         sim.front = sim.front_position(&sim.hist.wet.clone());
+        sim.update_active();
         // fluid already stored at t = 0 (storage history and the mass balance start from it)
         if let Some(st) = &sim.model.storage {
             for e in 0..sim.hist.mass.len() {
-                if sim.model.hydraulic[e] {
+                if sim.active[e] {
                     sim.hist.mass[e] = st.content(e, &sim.x);
                 }
             }
@@ -354,7 +379,56 @@ impl Simulation {
         self.boundary_inflow = s.boundary_inflow;
         self.front = s.front;
         self.factored_values.clear();
+        self.update_active();
         Ok(())
+    }
+
+    /// Recomputes [`Simulation::active`] and [`Simulation::pnode_active`] from the committed
+    /// wetting. A pressure node that joins the set takes the mean pressure of the active nodes it
+    /// is joined to (fluid enters a newly reached interface at the pressure of the network, not
+    /// at the value its dry row held).
+    fn update_active(&mut self) {
+        let m = &self.model;
+        let ne = m.hydraulic.len();
+        let np = m.dofs.n_pnodes;
+        let ifs = &m.mesh.interfaces;
+        let wet_p = self.pnode_wet(&self.hist.wet);
+        let active: Vec<bool> = (0..ne)
+            .map(|e| {
+                m.hydraulic[e]
+                    && (ifs.on_line(e)
+                        || self.hist.wet[e]
+                        || m.geo.elems[e].pnodes.iter().any(|&p| wet_p[p]))
+            })
+            .collect();
+        let pa = self.pnode_wet(&active);
+        if self.pnode_active.len() == np {
+            let mut sum = vec![(0.0, 0usize); np];
+            for (e, g) in m.geo.elems.iter().enumerate() {
+                if !active[e] {
+                    continue;
+                }
+                let [a, b] = g.pnodes;
+                for (i, j) in [(a, b), (b, a)] {
+                    if pa[i] && !self.pnode_active[i] && self.pnode_active[j] {
+                        let v = self.x[m.dofs.pf_var(j)];
+                        sum[i].0 += v;
+                        sum[i].1 += 1;
+                    }
+                }
+            }
+            for (i, &(s, n)) in sum.iter().enumerate() {
+                if n > 0 {
+                    let v = m.dofs.pf_var(i);
+                    self.x[v] = s / n as f64;
+                    if let Some(p) = self.x_prev.get_mut(v) {
+                        *p = self.x[v];
+                    }
+                }
+            }
+        }
+        self.active = active;
+        self.pnode_active = pa;
     }
 
     fn pnode_wet(&self, wet: &[bool]) -> Vec<bool> {
@@ -442,8 +516,8 @@ impl Simulation {
             t,
             dt,
             hist: &self.hist,
-            wet: &self.model.hydraulic,
-            pnode_wet: &self.model.pnode_hydraulic,
+            wet: &self.active,
+            pnode_wet: &self.pnode_active,
             t_wet: &self.hist.t_wet,
             dry_scale: self.model.scales.q / self.model.scales.p,
             secant,
@@ -466,6 +540,10 @@ impl Simulation {
         let mut bad_dirs = 0;
         let mut last_alpha = 1.0;
         let mut prev_pattern: Vec<u8> = Vec::new();
+        // Set when a secant direction was not a descent direction: the iteration is repeated
+        // from the same iterate with the consistent tangent, whose direction always is (its
+        // directional derivative of the merit is exactly −2 φ).
+        let mut force_consistent = false;
         let mut history = Vec::new();
         self.hist
             .wet_cover
@@ -476,7 +554,9 @@ impl Simulation {
             // interface points has settled and full steps are accepted; secant while points are
             // still switching between elastic, softening, unloading and broken (robust).
             let pattern = self.loading_pattern(x);
-            let secant = it > 0 && (pattern != prev_pattern || last_alpha < 1.0);
+            let secant =
+                !force_consistent && it > 0 && (pattern != prev_pattern || last_alpha < 1.0);
+            force_consistent = false;
             prev_pattern = pattern;
             self.assemble_at(x, &x_old, t, dt, secant, true);
             let (ru, rp, rm) = self.norms(&self.assembler.residual);
@@ -626,6 +706,18 @@ impl Simulation {
             }
             // Line search on the scaled residual norm.
             let phi0 = self.merit(&self.assembler.residual);
+            if self.debug {
+                let mut trial = x.to_vec();
+                let mut line = String::new();
+                for a in [1e-8, 1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0] {
+                    trial.copy_from_slice(x);
+                    self.add_step(&mut trial, &dx, a);
+                    self.assemble_at(&trial, &x_old, t, dt, secant, false);
+                    let phi = self.merit(&self.assembler.residual);
+                    line.push_str(&format!(" {a:.0e}:{:.6}", phi / phi0));
+                }
+                eprintln!("      merit ratio along dx:{line}");
+            }
             let mut alpha = 1.0;
             if self.settings.line_search {
                 let mut best = (f64::INFINITY, 1.0);
@@ -653,6 +745,13 @@ impl Simulation {
                 if best.0 < phi0 {
                     alpha = best.1;
                     bad_dirs = 0;
+                } else if secant {
+                    self.counters.secant_retries += 1;
+                    if self.debug {
+                        eprintln!("      secant direction: no descent, retried with the consistent tangent");
+                    }
+                    force_consistent = true;
+                    continue;
                 } else {
                     bad_dirs += 1;
                     if bad_dirs >= 2 {
@@ -710,8 +809,9 @@ impl Simulation {
         out
     }
 
-    /// Trial damage at every interface point of state `x` (what would be committed).
-    fn trial_damage(&self, x: &[f64]) -> Vec<[f64; 3]> {
+    /// Trial damage at every interface point of state `x` at the end of a step `dt` (what
+    /// would be committed).
+    fn trial_damage(&self, x: &[f64], dt: f64) -> Vec<[f64; 3]> {
         let Some(law) = &self.model.law else {
             return Vec::new();
         };
@@ -721,7 +821,9 @@ impl Simulation {
                 let mut d = [0.0; 3];
                 for (k, dk) in d.iter_mut().enumerate().take(geo.elems[e].npt) {
                     let j = geo.jump(e, k, x);
-                    *dk = law.respond(j[0], j[1], self.hist.damage[e][k]).damage;
+                    *dk = law
+                        .respond_dt(j[0], j[1], self.hist.damage[e][k], false, dt)
+                        .damage;
                 }
                 d
             })
@@ -742,7 +844,7 @@ impl Simulation {
             }
         }
         let r = self.newton(&mut x, t, dt)?;
-        let dmg = self.trial_damage(&x);
+        let dmg = self.trial_damage(&x, dt);
         let newly_wet = (0..self.hist.wet.len())
             .filter(|&e| !self.hist.wet[e] && dmg[e].iter().any(|&d| d > 0.0))
             .count();
@@ -814,7 +916,7 @@ impl Simulation {
             for e in 0..geo.elems.len() {
                 for k in 0..geo.elems[e].npt {
                     let j = geo.jump(e, k, &x);
-                    let r = law.respond(j[0], j[1], self.hist.damage[e][k]);
+                    let r = law.respond_dt(j[0], j[1], self.hist.damage[e][k], false, dt);
                     self.hist.damage[e][k] = r.damage;
                     if r.ratio >= 1.0 && self.hist.ratio[e][k] < 1.0 {
                         self.hist.failure_shear[e][k] = r.shear_share;
@@ -825,7 +927,7 @@ impl Simulation {
         }
         if let Some(st) = &self.model.storage {
             for e in 0..self.hist.mass.len() {
-                self.hist.mass[e] = if self.model.hydraulic[e] {
+                self.hist.mass[e] = if self.active[e] {
                     st.content(e, &x)
                 } else {
                     [0.0; 2]
@@ -863,6 +965,7 @@ impl Simulation {
         self.dt_prev = dt;
         self.dts.push(dt);
         self.counters.steps += 1;
+        self.update_active();
     }
 
     /// Fluid content of the modelled fracture (m²).
@@ -870,12 +973,12 @@ impl Simulation {
         let Some(st) = &self.model.storage else {
             return 0.0;
         };
-        // every element the storage term integrates (the hydraulic path), so the balance closes:
-        // intact interfaces stretched elastically ahead of the tip hold a film δ_n ≤ σ_t/k
-        (0..self.model.hydraulic.len())
-            .filter(|&e| self.model.hydraulic[e])
-            .map(|e| st.content(e, &self.x).iter().sum::<f64>())
-            .sum()
+        // the committed content of every element the storage term integrated in the last step
+        // (on lines the whole hydraulic path), so the balance closes: intact interfaces
+        // stretched elastically ahead of the tip hold a film δ_n ≤ σ_t/k; an element that joins
+        // the set later starts from zero and its film is filled by the flow
+        let _ = st;
+        self.hist.mass.iter().map(|m| m[0] + m[1]).sum()
     }
 
     /// Change of the fluid content of the matrix since t = 0 (m²).
@@ -947,10 +1050,28 @@ impl Simulation {
                     Err(f) => {
                         cuts += 1;
                         self.counters.rejected_steps += 1;
+                        let c = &mut self.counters;
+                        if f.reason.starts_with("tip advanced") {
+                            c.cuts_tip_advance += 1;
+                        } else if f.reason.starts_with("no convergence") {
+                            c.cuts_max_iterations += 1;
+                        } else if f.reason.starts_with("line search") {
+                            c.cuts_no_descent += 1;
+                        } else {
+                            c.cuts_other += 1;
+                        }
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
                             self.timing.total_s += t_start.elapsed().as_secs_f64();
+                            let pz = self.model.process_zone_elements;
+                            let hint = if pz < 2.0
+                                && self.model.law.is_some_and(|l| l.viscosity == 0.0)
+                            {
+                                format!("; the cohesive process zone spans {pz:.2} interface elements, so a point snaps from onset to failure inside one element and no step follows it: refine the path, lower cohesive.tensile_strength, or regularise with cohesive.viscosity (s, ≪ the run's time scale)")
+                            } else {
+                                String::new()
+                            };
                             return Err(format!(
-                                "step from t = {:.6e} s with dt = {:.3e} s did not converge after {} cuts: {} (residual u = {:.2e}, p_f = {:.2e}, p_m = {:.2e})",
+                                "step from t = {:.6e} s with dt = {:.3e} s did not converge after {} cuts: {} (residual u = {:.2e}, p_f = {:.2e}, p_m = {:.2e}){hint}",
                                 self.t, dt, cuts - 1, f.reason, f.res_u, f.res_p, f.res_m
                             ));
                         }

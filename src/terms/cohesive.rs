@@ -41,7 +41,7 @@ impl Term for Cohesive {
             let d = self.geo.jump(e, q, ctx.x);
             let resp = self
                 .law
-                .respond_with(d[0], d[1], ctx.hist.damage[e][q], ctx.secant);
+                .respond_dt(d[0], d[1], ctx.hist.damage[e][q], ctx.secant, ctx.dt);
             let (s, n, w) = (g.s[q], g.n[q], g.weight[q]);
             let rot = [s, n]; // rows of R
             let f = [

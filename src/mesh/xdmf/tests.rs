@@ -93,6 +93,7 @@ fn xdmf_mesh_builds_like_the_msh() {
         order: 2,
         refine: 0,
         fracture_paths: vec!["crack".into()],
+        fracturable_regions: Vec::new(),
     };
     let a = Mesh::build(&root().join("meshes/kgd_half_coarse.msh"), &opts).unwrap();
     let b = Mesh::build(&root().join("meshes/kgd_half_coarse.xdmf"), &opts).unwrap();
@@ -299,6 +300,7 @@ fn xdmf_without_names_uses_the_tag_fallback() {
         order: 1,
         refine: 0,
         fracture_paths: vec![format!("line_{crack}")],
+        fracturable_regions: Vec::new(),
     };
     let m = Mesh::build(&x, &opts).unwrap_or_else(|e| panic!("{e}"));
     assert!(!m.interfaces.elements.is_empty());
@@ -308,6 +310,7 @@ fn xdmf_without_names_uses_the_tag_fallback() {
         .any(|g| g.name == format!("line_{crack}")));
     let opts = MeshOptions {
         fracture_paths: vec!["crack".into()],
+        fracturable_regions: Vec::new(),
         ..opts
     };
     let e = Mesh::build(&x, &opts).unwrap_err().to_string();
