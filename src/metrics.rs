@@ -52,6 +52,14 @@ pub struct FractureMetrics {
     pub chord_length_m: f64,
     #[serde(default)]
     pub tortuosity: f64,
+    /// Ends of the broken network connected to the injection point (nodes where one broken
+    /// element ends, the injection point excluded): 1 per straight wing, one more per branch.
+    #[serde(default)]
+    pub branch_count: usize,
+    /// Angle (degrees, 0…90) between S_Hmax and the chord over the last 20 % of the longest
+    /// broken path from the injection point.
+    #[serde(default)]
+    pub final_angle_to_shmax_deg: f64,
     pub tensile_failures: usize,
     pub shear_failures: usize,
     /// Fluid content of the modelled fracture (m² per m of height).
@@ -204,9 +212,82 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     if m.chord_length_m > 0.0 {
         m.tortuosity = connected_length / wings / m.chord_length_m;
     }
+    broken_paths(model, &broken, &reached, ip.pnode, &mut m);
     if m.inlet_aperture_m > 0.0 {
         m.equivalent_length_m =
             4.0 * m.fracture_volume_model / wings / (std::f64::consts::PI * m.inlet_aperture_m);
     }
     m
+}
+
+/// Branch count and final angle of the broken network reached from the injection node `inj`.
+fn broken_paths(
+    model: &Model,
+    broken: &dyn Fn(usize) -> bool,
+    reached: &[bool],
+    inj: usize,
+    m: &mut FractureMetrics,
+) {
+    let geo = &model.geo;
+    let np = model.padj.len();
+    let mut degree = vec![0usize; np];
+    for (e, g) in geo.elems.iter().enumerate() {
+        if broken(e) && reached[g.pnodes[0]] && reached[g.pnodes[1]] {
+            degree[g.pnodes[0]] += 1;
+            degree[g.pnodes[1]] += 1;
+        }
+    }
+    m.branch_count = (0..np).filter(|&i| i != inj && degree[i] == 1).count();
+    // longest shortest path along broken elements (Dijkstra from the injection node)
+    let mut dist = vec![f64::INFINITY; np];
+    let mut prev = vec![usize::MAX; np];
+    dist[inj] = 0.0;
+    let mut heap = std::collections::BinaryHeap::new();
+    heap.push(std::cmp::Reverse((Ord64(0.0), inj)));
+    while let Some(std::cmp::Reverse((Ord64(d), v))) = heap.pop() {
+        if d > dist[v] {
+            continue;
+        }
+        for &(w, e) in &model.padj[v] {
+            if !broken(e) {
+                continue;
+            }
+            let nd = d + geo.elems[e].length;
+            if nd < dist[w] {
+                dist[w] = nd;
+                prev[w] = v;
+                heap.push(std::cmp::Reverse((Ord64(nd), w)));
+            }
+        }
+    }
+    let Some(tip) = (0..np)
+        .filter(|&i| dist[i].is_finite() && i != inj)
+        .max_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+    else {
+        return;
+    };
+    let pos = |i: usize| model.mesh.nodes[model.mesh.interfaces.pnode_base[i]];
+    let mut from = tip;
+    while prev[from] != usize::MAX && dist[prev[from]] >= 0.8 * dist[tip] {
+        from = prev[from];
+    }
+    if from == tip && prev[tip] != usize::MAX {
+        from = prev[tip];
+    }
+    let (a, b) = (pos(from), pos(tip));
+    let chord = (b[1] - a[1]).atan2(b[0] - a[0]).to_degrees();
+    let az = model.case.stress.shmax_azimuth_deg;
+    let d = (chord - az).rem_euclid(180.0);
+    m.final_angle_to_shmax_deg = d.min(180.0 - d);
+}
+
+/// A totally ordered f64 for the heap (distances are finite and non-negative).
+#[derive(Clone, Copy, PartialEq, PartialOrd)]
+struct Ord64(f64);
+impl Eq for Ord64 {}
+#[allow(clippy::derive_ord_xor_partial_ord)]
+impl Ord for Ord64 {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&o.0)
+    }
 }

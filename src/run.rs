@@ -211,7 +211,15 @@ pub fn extra_columns(m: &Model) -> Vec<String> {
         );
     }
     if has_regions(m) {
-        v.extend(["chord_length_m", "tortuosity"].map(String::from));
+        v.extend(
+            [
+                "chord_length_m",
+                "tortuosity",
+                "branch_count",
+                "final_angle_to_shmax_deg",
+            ]
+            .map(String::from),
+        );
     }
     v.extend(m.probes.iter().map(|p| p.name.clone()));
     v
@@ -234,7 +242,12 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetric
         ]);
     }
     if has_regions(m) {
-        v.extend([met.chord_length_m, met.tortuosity]);
+        v.extend([
+            met.chord_length_m,
+            met.tortuosity,
+            met.branch_count as f64,
+            met.final_angle_to_shmax_deg,
+        ]);
     }
     v.extend(m.probes.iter().map(|p| crate::probes::value(m, &sim.x, p)));
     v
@@ -743,5 +756,70 @@ fn figures(
         ));
         line_plot(&out.join("net_pressure.png"), &b)?;
     }
+    if has_regions(&sim.model) {
+        fracture_geometry_figure(&out.join("fracture_geometry.png"), sim)?;
+    }
     Ok(())
+}
+
+/// The fracture network of the final state (scenes with fracturable regions): broken interface
+/// elements coloured by failure mode (tensile, shear), damaged ones thin, the prescribed lines'
+/// intact part light grey; the zone's frame is the plot's extent.
+fn fracture_geometry_figure(
+    path: &Path,
+    sim: &Simulation,
+) -> Result<(), crate::output::vtu::OutputError> {
+    use crate::output::plot::{segment_plot, Segment};
+    let m = &sim.model;
+    let h = &sim.hist;
+    let ifs = &m.mesh.interfaces;
+    let (tensile, shear, damaged, line) = (
+        [31, 119, 180],
+        [214, 39, 40],
+        [150, 150, 150],
+        [210, 210, 210],
+    );
+    let mut segs = Vec::new();
+    let mut bb = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for (e, g) in m.geo.elems.iter().enumerate() {
+        let (a, b) = (g.x[0], g.x[1]);
+        if !ifs.on_line(e) {
+            for p in [a, b] {
+                bb = [
+                    bb[0].min(p[0]),
+                    bb[1].min(p[1]),
+                    bb[2].max(p[0]),
+                    bb[3].max(p[1]),
+                ];
+            }
+        }
+        let broken = (0..g.npt).all(|k| h.ratio[e][k] >= 1.0);
+        let sh = (0..g.npt).map(|k| h.failure_shear[e][k]).sum::<f64>() / g.npt as f64;
+        let (color, width) = if broken {
+            (if sh > 0.5 { shear } else { tensile }, 3)
+        } else if (0..g.npt).any(|k| h.damage[e][k] > 0.0) {
+            (damaged, 1)
+        } else if ifs.on_line(e) {
+            (line, 1)
+        } else {
+            continue;
+        };
+        segs.push(Segment { a, b, color, width });
+    }
+    if segs.is_empty() {
+        return Ok(());
+    }
+    let legend = [
+        ("broken, tensile".to_string(), tensile),
+        ("broken, shear".to_string(), shear),
+        ("damaged".to_string(), damaged),
+    ];
+    let title = format!("Fracture network at t = {:.4} s", sim.t);
+    let bbox = bb[0].is_finite().then_some(bb);
+    segment_plot(path, &title, &segs, bbox, &legend)
 }
