@@ -63,6 +63,7 @@ const M: &str = "cases/kgd_viscosity.toml";
 const KL: &str = "cases/kgd_leakoff.toml";
 const T: &str = "cases/terzaghi.toml";
 const MD: &str = "cases/mandel.toml";
+const F: &str = "cases/kgd_free.toml";
 
 fn sets(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
@@ -91,6 +92,11 @@ fn quick_sets(case: &str) -> Vec<String> {
             "time.end=1300",
             "time.output_times=[1300]",
             "verify.times=[1300]",
+        ]),
+        F => sets(&[
+            "time.end=1.0",
+            "time.output_times=[1.0]",
+            "verify.times=[1.0]",
         ]),
         MD => sets(&[
             "mesh.file=\"../meshes/mandel_coarse.msh\"",
@@ -292,6 +298,15 @@ pub fn scenes() -> Vec<Scene> {
                 "cohesive.fracture_toughness=1e4",
                 "cohesive.tensile_strength=1e5",
                 "cohesive.viscosity=1e-3",
+            ]),
+        ),
+        s(
+            "free-path",
+            "fracture path chosen among the edges of an unstructured zone (coarse)",
+            F,
+            sets(&[
+                "mesh.file=\"../meshes/kgd_free_coarse.msh\"",
+                "cohesive.tensile_strength=0.5e6",
             ]),
         ),
         s(
