@@ -112,6 +112,9 @@ pub struct Summary {
     /// Probe values at the end of the run.
     pub probes: std::collections::BTreeMap<String, f64>,
     pub final_metrics: FractureMetrics,
+    /// The network metrics of the final state at the top level (DESIGN.md §6; issue #4).
+    #[serde(flatten)]
+    pub network: NetworkSummary,
     pub snapshots: Vec<Snapshot>,
     pub warnings: Vec<String>,
     /// Spurious-oscillation counts over the run (worst step; [`crate::stability`]). After a
@@ -151,6 +154,18 @@ pub struct CohesiveInfo {
     pub process_zone_elements_estimate: f64,
     /// Largest number of elements with 0 < D < 1 seen during the run.
     pub process_zone_elements_measured: usize,
+}
+
+/// Fracture-network metrics of the final state, copied from [`FractureMetrics`].
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+pub struct NetworkSummary {
+    pub network_length_m: f64,
+    pub branch_count: usize,
+    pub tensile_failures: usize,
+    pub shear_failures: usize,
+    pub final_angle_to_shmax_deg: f64,
+    pub chord_length_m: f64,
+    pub tortuosity: f64,
 }
 
 /// The result of a run that reached its end time.
@@ -691,6 +706,15 @@ fn build_summary(
             .iter()
             .map(|p| (p.name.clone(), crate::probes::value(m, &sim.x, p)))
             .collect(),
+        network: NetworkSummary {
+            network_length_m: final_metrics.network_length_m,
+            branch_count: final_metrics.branch_count,
+            tensile_failures: final_metrics.tensile_failures,
+            shear_failures: final_metrics.shear_failures,
+            final_angle_to_shmax_deg: final_metrics.final_angle_to_shmax_deg,
+            chord_length_m: final_metrics.chord_length_m,
+            tortuosity: final_metrics.tortuosity,
+        },
         final_metrics,
         snapshots: snaps.to_vec(),
         warnings: m.warnings.clone(),

@@ -437,6 +437,16 @@ fn cases() -> Vec<Bad> {
             &["rect_o1_v22.msh", "crak"],
         ),
         Bad::case(
+            "missing fracturable region",
+            |c| {
+                c.replace(
+                    "fracture_paths = [\"crack\"]",
+                    "fracture_paths = [\"crack\"]\nfracturable_regions = [\"shale\"]",
+                )
+            },
+            &["rect_o1_v22.msh", "shale", "physical surfaces"],
+        ),
+        Bad::case(
             "missing boundary group",
             |c| c.replace("group = \"boundary\"", "group = \"outer\""),
             &["case.toml", "outer", "rect_o1_v22.msh"],

@@ -81,6 +81,13 @@ fn kgd_toughness_verifies_at_the_shipped_resolution() {
     let s = summary(&out.join("kgd_toughness"));
     assert_eq!(s["status"], "completed");
     assert!(s["mass_balance_error"].as_f64().unwrap().abs() < 1e-8);
+    // the network metrics at the top level: one straight tensile wing along S_Hmax (x)
+    assert_eq!(s["branch_count"], 1);
+    assert_eq!(s["shear_failures"], 0);
+    assert!(s["tensile_failures"].as_u64().unwrap() > 0);
+    assert!(s["network_length_m"].as_f64().unwrap() > 1.0);
+    assert!(s["final_angle_to_shmax_deg"].as_f64().unwrap() < 1e-6);
+    assert!((s["tortuosity"].as_f64().unwrap() - 1.0).abs() < 1e-6);
 }
 
 fn write_case(dir: &Path, body: &str) -> PathBuf {

@@ -133,6 +133,12 @@ fn free_path_grows_like_the_prescribed_line() {
         "{}",
         free.tortuosity
     );
-    assert_eq!(free.branch_count, 1, "one wing, no branch under this anisotropy");
-    assert_eq!(free.shear_failures, 0, "mode I: every broken element tensile");
+    assert_eq!(
+        free.branch_count, 1,
+        "one wing, no branch under this anisotropy"
+    );
+    assert_eq!(
+        free.shear_failures, 0,
+        "mode I: every broken element tensile"
+    );
 }
