@@ -371,6 +371,8 @@ impl Model {
                 g_iic: co.fracture_energy_shear.unwrap_or(g_ic),
                 m: co.mixed_mode_exponent.unwrap_or(1.0),
                 viscosity: co.viscosity.unwrap_or(0.0),
+                friction: co.friction_angle_deg.unwrap_or(0.0).to_radians().tan(),
+                residual_cohesion: co.residual_cohesion.unwrap_or(0.0),
             };
             let (d0, df) = law.mode_i_openings();
             if df <= d0 {
@@ -456,12 +458,22 @@ impl Model {
             damage: vec![[0.0; 3]; ne],
             ratio: vec![[0.0; 3]; ne],
             failure_shear: vec![[-1.0; 3]; ne],
+            slip_p: vec![[0.0; 3]; ne],
             wet: vec![false; ne],
             mass: vec![[0.0; 2]; ne],
             t_wet: vec![f64::INFINITY; if has_pf { n_pnodes } else { 0 }],
             t_leak: vec![0.0; if has_pf { n_pnodes } else { 0 }],
             wet_cover: vec![[1.0, -1.0]; ne],
         };
+        // pre-existing closed fractures: broken and dry from the start
+        for (e, ie) in mesh.interfaces.elements.iter().enumerate() {
+            let name = &mesh.interfaces.paths[ie.path];
+            if case.fracture.broken_paths.contains(name) {
+                hist0.damage[e] = [1.0; 3];
+                hist0.ratio[e] = [1.0; 3];
+                hist0.failure_shear[e] = [0.0; 3];
+            }
+        }
         let mut geo = geo0;
         geo.n_pnodes = n_pnodes;
         let mut perforated = vec![false; ne];

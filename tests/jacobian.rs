@@ -107,9 +107,15 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
                 x[2 * q] = -0.5 * dj[0];
                 x[2 * q + 1] = -0.5 * dj[1];
             }
-            // a few points already damaged (unloading), some untouched
+            // a few points already damaged (unloading), some untouched; in the compressed third
+            // every other element broken (contact, with friction where the case has it) with
+            // some plastic slip already
             if e % 3 == 1 && f >= 0.3 {
                 hist.damage[e][k] = 0.5;
+            }
+            if e % 2 == 0 && f < 0.3 {
+                hist.damage[e][k] = 1.0;
+                hist.slip_p[e][k] = 3.0 * d0 * rnd();
             }
         }
     }
@@ -187,6 +193,25 @@ fn check_with(order: usize, sets: &[&str]) {
         }
     }
     assert!(seen.iter().all(|&c| c > 0), "branches visited: {seen:?}");
+    if law.friction > 0.0 {
+        // broken points in contact: both sides of the return map
+        let (mut stick, mut slip) = (0, 0);
+        for e in 0..m.geo.elems.len() {
+            for k in 0..m.geo.elems[e].npt {
+                let j = m.geo.jump(e, k, &x);
+                if j[1] < 0.0 && hist.damage[e][k] >= 1.0 {
+                    let sp = hist.slip_p[e][k];
+                    let r = law.respond_full(j[0], j[1], 1.0, sp, false, 1.0);
+                    if r.plastic_slip == sp {
+                        stick += 1;
+                    } else {
+                        slip += 1;
+                    }
+                }
+            }
+        }
+        assert!(stick > 0 && slip > 0, "stick {stick}, slip {slip}");
+    }
     for term in &m.terms {
         let elems: Vec<usize> = (0..term.num_elements()).collect();
         let err = fd_jacobian_error(term.as_ref(), &ctx, &elems, &scales);
@@ -214,6 +239,20 @@ fn every_term_matches_finite_differences_p2() {
 #[test]
 fn viscous_cohesive_term_matches_finite_differences() {
     check_with(2, &["mesh.refine=2", "cohesive.viscosity=0.1"]);
+}
+
+/// The cohesive term with Coulomb friction and residual cohesion on the broken points in
+/// contact (stick and slip both occur on this state).
+#[test]
+fn frictional_cohesive_term_matches_finite_differences() {
+    check_with(
+        2,
+        &[
+            "mesh.refine=2",
+            "cohesive.friction_angle_deg=30",
+            "cohesive.residual_cohesion=2e5",
+        ],
+    );
 }
 
 /// The poroelastic terms (Biot coupling, storage, anisotropic Darcy with gravity) and the coupled

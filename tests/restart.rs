@@ -222,7 +222,8 @@ fn bad_checkpoint_files_are_refused() {
 fn a_failed_step_leaves_a_checkpoint_to_continue_from() {
     let d = tmp("fail");
     let a = d.join("a");
-    // the shipped case cuts its third step: with no cuts allowed the run stops there
+    // the shipped case cuts a step early on: with no cuts allowed (and no predictor, whose
+    // failure would first be retried from the converged state) the run stops there
     let o = run(
         "cases/kgd_toughness.toml",
         &a,
@@ -232,6 +233,7 @@ fn a_failed_step_leaves_a_checkpoint_to_continue_from() {
             "verify.times=[1.0]",
             "solver.max_newton_iterations=12",
             "solver.max_step_cuts=0",
+            "solver.predictor=false",
         ],
         &["--checkpoint-every", "1000"],
     );

@@ -307,6 +307,11 @@ pub struct Cohesive {
     /// against δ_0/δ̇ (δ_0 = σ_t/k), the time a point takes from onset to half damage, not
     /// just against the run's time scale (docs/stability.md measures its effect).
     pub viscosity: Option<f64>,
+    /// Friction angle φ (degrees) of damaged interfaces in contact, default 0 (frictionless):
+    /// the damaged fraction carries a Coulomb shear traction up to c_r + tan φ · σ_n.
+    pub friction_angle_deg: Option<f64>,
+    /// Residual cohesion c_r (Pa) of damaged interfaces in contact, default 0.
+    pub residual_cohesion: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
@@ -318,6 +323,11 @@ pub struct Fracture {
     pub initial_length: f64,
     /// Residual hydraulic aperture w_res (m) added to the opening in the cubic law.
     pub residual_aperture: Option<f64>,
+    /// Prescribed fracture paths (names in `mesh.fracture_paths`) whose interfaces are fully
+    /// broken and dry at t = 0: pre-existing closed fractures or faults, carrying compression by
+    /// contact and shear by friction only (`cohesive.friction_angle_deg`).
+    #[serde(default)]
+    pub broken_paths: Vec<String>,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -720,6 +730,12 @@ impl Case {
         if let Some(v) = co.viscosity {
             c.nonneg("cohesive.viscosity", v);
         }
+        if let Some(v) = co.friction_angle_deg {
+            c.range("cohesive.friction_angle_deg", v, 0.0, 89.0, true);
+        }
+        if let Some(v) = co.residual_cohesion {
+            c.nonneg("cohesive.residual_cohesion", v);
+        }
         if let Some(v) = co.mixed_mode_exponent {
             c.range("cohesive.mixed_mode_exponent", v, 0.2, 10.0, true);
         }
@@ -738,6 +754,14 @@ impl Case {
             }
         }
         c.nonneg("fracture.initial_length", self.fracture.initial_length);
+        for name in &self.fracture.broken_paths {
+            if !self.mesh.fracture_paths.contains(name) {
+                c.errors.push(format!(
+                    "fracture.broken_paths: '{name}' is not one of mesh.fracture_paths = {:?}",
+                    self.mesh.fracture_paths
+                ));
+            }
+        }
         if let Some(v) = self.fracture.residual_aperture {
             c.pos("fracture.residual_aperture", v);
         }

@@ -40,6 +40,12 @@ pub struct CohesiveLaw {
     /// "viscosity"): backward Euler on `dD/dt = (D_trial − D)/η` over a step Δt gives
     /// `D = D_old + Δt/(η + Δt) · (D_trial − D_old)` while loading. 0: rate-independent.
     pub viscosity: f64,
+    /// Coulomb friction coefficient μ = tan φ of the damaged part in contact, and the residual
+    /// cohesion c_r (Pa): in compression the damaged fraction D carries a shear traction
+    /// `T_f`, elastic (stick, `k (δ_s − s_p)`) up to `c_r + μ (−T_n)` and sliding at that limit,
+    /// with the plastic slip `s_p` a history variable (return map). 0 and 0: frictionless.
+    pub friction: f64,
+    pub residual_cohesion: f64,
 }
 
 /// Response of the law at one integration point.
@@ -62,6 +68,9 @@ pub struct CohesiveResponse {
     pub ratio: f64,
     /// Failure-mode indicator `r_s²` of this state (0 pure tension, 1 pure shear).
     pub shear_share: f64,
+    /// Plastic slip `s_p` of the friction return map after this evaluation (what would be
+    /// committed); in tension the faces are apart and it follows `δ_s`.
+    pub plastic_slip: f64,
 }
 
 type D2 = DualSVec64<2>;
@@ -132,6 +141,20 @@ impl CohesiveLaw {
         secant: bool,
         step: f64,
     ) -> CohesiveResponse {
+        self.respond_full(ds, dn, d_old, 0.0, secant, step)
+    }
+
+    /// As [`CohesiveLaw::respond_dt`] with the committed plastic slip `sp_old` of the friction
+    /// return map (only the traction and `plastic_slip` depend on it; the damage does not).
+    pub fn respond_full(
+        &self,
+        ds: f64,
+        dn: f64,
+        d_old: f64,
+        sp_old: f64,
+        secant: bool,
+        step: f64,
+    ) -> CohesiveResponse {
         let s = D2::from_re(ds).derivative(0);
         let n = D2::from_re(dn).derivative(1);
         let (dt, ratio, shear_share, d0m, dfm) = self.trial(s, n);
@@ -162,12 +185,28 @@ impl CohesiveLaw {
         // δ_eff = δ_f δ_0 / (δ_f − D (δ_f − δ_0)), s = (δ_eff − δ_0)/(δ_f − δ_0).
         let frac = dmg * d0m / (dfm - dmg * (dfm - d0m));
         let one_m = D2::from(1.0) - dmg;
-        let ts = one_m * s * self.k;
         let tn = if dn > 0.0 {
             one_m * n * self.k
         } else {
             n * self.k
         };
+        // Friction of the damaged part in contact: return map of the trial stick traction onto
+        // |T_f| ≤ c_r + μ (−T_n).
+        let mut plastic_slip = ds;
+        let mut ts = one_m * s * self.k;
+        if dn < 0.0 && (self.friction > 0.0 || self.residual_cohesion > 0.0) {
+            let trial = (s - sp_old) * self.k;
+            let limit = -tn * self.friction + self.residual_cohesion;
+            let tf = if trial.re().abs() <= limit.re() {
+                plastic_slip = sp_old;
+                trial
+            } else {
+                let t = limit * trial.re().signum();
+                plastic_slip = ds - t.re() / self.k;
+                t
+            };
+            ts += dmg * tf;
+        }
         let g = |x: D2| {
             let v = x.eps.unwrap_generic(nalgebra::U2, nalgebra::U1);
             [v[0], v[1]]
@@ -181,6 +220,7 @@ impl CohesiveLaw {
             d_opening_fraction: g(frac),
             ratio: ratio.re(),
             shear_share,
+            plastic_slip,
         }
     }
 }
@@ -198,6 +238,8 @@ mod tests {
             g_iic: 250.0,
             m: 1.0,
             viscosity: 0.0,
+            friction: 0.0,
+            residual_cohesion: 0.0,
         }
     }
 
@@ -340,6 +382,71 @@ mod tests {
                     assert!(
                         (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
                         "dT{i}/dδ{j} exact {} fd {fd}",
+                        r.tangent[i][j]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn coulomb_friction_sticks_then_slides_at_the_limit_with_an_exact_tangent() {
+        let mut l = law();
+        l.friction = 0.6;
+        l.residual_cohesion = 1e6;
+        let dn = -2e-5; // σ_n = k·2e-5 = 20 MPa compression
+        let limit = 1e6 + 0.6 * 2e7;
+        // broken (D = 1): stick below the limit, slide at it, the plastic slip takes the rest
+        let stick = l.respond_full(0.5 * limit / l.k, dn, 1.0, 0.0, false, 1.0);
+        assert!((stick.traction[0] - 0.5 * limit).abs() < 1e-6 * limit);
+        assert_eq!(stick.plastic_slip, 0.0);
+        let ds = 3.0 * limit / l.k;
+        let slide = l.respond_full(ds, dn, 1.0, 0.0, false, 1.0);
+        assert!(
+            (slide.traction[0] - limit).abs() < 1e-9 * limit,
+            "{}",
+            slide.traction[0]
+        );
+        assert!((slide.plastic_slip - (ds - limit / l.k)).abs() < 1e-15);
+        // reversal from the slid state: elastic unloading from the new reference
+        let back = l.respond_full(
+            ds - 0.1 * limit / l.k,
+            dn,
+            1.0,
+            slide.plastic_slip,
+            false,
+            1.0,
+        );
+        assert!((back.traction[0] - 0.9 * limit).abs() < 1e-6 * limit);
+        // frictionless in tension; intact points unchanged by the friction parameters
+        assert_eq!(
+            l.respond_full(ds, 1e-9, 1.0, 0.0, false, 1.0).traction[0],
+            0.0
+        );
+        let intact = l.respond_full(1e-7, dn, 0.0, 0.0, false, 1.0);
+        assert!((intact.traction[0] - l.k * 1e-7).abs() < 1e-6);
+        // tangents on stick and slide, fully and partly damaged, against central differences
+        for &(ds, dold, sp) in &[
+            (0.5 * limit / l.k, 1.0, 0.0),
+            (3.0 * limit / l.k, 1.0, 0.0),
+            (-3.0 * limit / l.k, 0.7, 1e-6),
+            (0.2 * limit / l.k, 0.4, -1e-7),
+        ] {
+            let r = l.respond_full(ds, dn, dold, sp, false, 1.0);
+            let h = 1e-7 * (ds.abs() + dn.abs());
+            for j in 0..2 {
+                let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
+                let p = l
+                    .respond_full(ds + ps, dn + pn, dold, sp, false, 1.0)
+                    .traction;
+                let m = l
+                    .respond_full(ds - ps, dn - pn, dold, sp, false, 1.0)
+                    .traction;
+                for i in 0..2 {
+                    let fd = (p[i] - m[i]) / (2.0 * h);
+                    assert!(
+                        (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
+                        "ds {ds} D {dold}: dT{i}/dδ{j} exact {} fd {fd}",
                         r.tangent[i][j]
                     );
                 }

@@ -99,6 +99,10 @@ pub struct Counters {
     /// was not a descent direction.
     #[serde(default)]
     pub secant_retries: usize,
+    /// Steps retried from the last converged state because Newton failed from the predictor's
+    /// extrapolated guess (before any cut of that step).
+    #[serde(default)]
+    pub predictor_retries: usize,
 }
 
 /// What happened in one accepted step.
@@ -365,6 +369,11 @@ impl Simulation {
         self.x_prev = s.x_prev;
         self.hist = s.hist;
         self.hist.wet_cover = s.wet_cover;
+        // checkpoints from before friction have no plastic slip: start it at zero
+        let ne = self.hist.damage.len();
+        if self.hist.slip_p.len() != ne {
+            self.hist.slip_p = vec![[0.0; 3]; ne];
+        }
         self.t = s.t;
         self.dt = s.dt;
         self.dt_prev = s.dt_prev;
@@ -833,9 +842,15 @@ impl Simulation {
     /// Attempts one step of size `dt` from the committed state. On success the new state is
     /// committed and the report returned.
     pub fn try_step(&mut self, dt: f64) -> Result<StepReport, NewtonFailure> {
+        self.try_step_with(dt, self.settings.predictor)
+    }
+
+    /// As [`Simulation::try_step`], with the predictor (linear extrapolation of the last two
+    /// steps as the first Newton guess) on or off.
+    pub fn try_step_with(&mut self, dt: f64, predictor: bool) -> Result<StepReport, NewtonFailure> {
         let t = self.t + dt;
         let mut x = self.x.clone();
-        if self.settings.predictor && self.counters.steps > 0 && self.dt_prev > 0.0 {
+        if predictor && self.counters.steps > 0 && self.dt_prev > 0.0 {
             let f = dt / self.dt_prev;
             for (v, &d) in self.model.dofs.var_dof.iter().enumerate() {
                 if d != FIXED {
@@ -916,8 +931,12 @@ impl Simulation {
             for e in 0..geo.elems.len() {
                 for k in 0..geo.elems[e].npt {
                     let j = geo.jump(e, k, &x);
-                    let r = law.respond_dt(j[0], j[1], self.hist.damage[e][k], false, dt);
+                    let sp = self.hist.slip_p.get(e).map_or(0.0, |s| s[k]);
+                    let r = law.respond_full(j[0], j[1], self.hist.damage[e][k], sp, false, dt);
                     self.hist.damage[e][k] = r.damage;
+                    if let Some(s) = self.hist.slip_p.get_mut(e) {
+                        s[k] = r.plastic_slip;
+                    }
                     if r.ratio >= 1.0 && self.hist.ratio[e][k] < 1.0 {
                         self.hist.failure_shear[e][k] = r.shear_share;
                     }
@@ -1024,6 +1043,7 @@ impl Simulation {
         let t_start = Instant::now();
         while self.t < t_target * (1.0 - 1e-12) {
             let mut cuts = 0;
+            let mut predictor = self.settings.predictor;
             let report = loop {
                 let remaining = t_target - self.t;
                 let mut dt = self.dt.min(self.settings.dt_max).min(remaining);
@@ -1031,7 +1051,7 @@ impl Simulation {
                 if remaining - dt < 1e-3 * dt {
                     dt = remaining;
                 }
-                match self.try_step(dt) {
+                match self.try_step_with(dt, predictor && self.counters.steps > 0) {
                     Ok(mut rep) => {
                         rep.cuts = cuts;
                         // grow after easy steps, unless this step was shortened to hit a target
@@ -1046,6 +1066,17 @@ impl Simulation {
                             self.dt *= 0.8;
                         }
                         break rep;
+                    }
+                    Err(f)
+                        if predictor
+                            && self.counters.steps > 0
+                            && !f.reason.starts_with("tip advanced") =>
+                    {
+                        // The extrapolated guess can land across a kink (a contact or a
+                        // friction return map) Newton does not come back from; retry the same
+                        // step from the last converged state before cutting it.
+                        predictor = false;
+                        self.counters.predictor_retries += 1;
                     }
                     Err(f) => {
                         cuts += 1;

@@ -39,9 +39,14 @@ impl Term for Cohesive {
         let m = 4 * npt;
         for q in 0..npt {
             let d = self.geo.jump(e, q, ctx.x);
-            let resp = self
-                .law
-                .respond_dt(d[0], d[1], ctx.hist.damage[e][q], ctx.secant, ctx.dt);
+            let resp = self.law.respond_full(
+                d[0],
+                d[1],
+                ctx.hist.damage[e][q],
+                ctx.hist.slip_p.get(e).map_or(0.0, |s| s[q]),
+                ctx.secant,
+                ctx.dt,
+            );
             let (s, n, w) = (g.s[q], g.n[q], g.weight[q]);
             let rot = [s, n]; // rows of R
             let f = [

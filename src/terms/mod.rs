@@ -44,6 +44,9 @@ pub struct History {
     pub ratio: Vec<[f64; 3]>,
     /// Shear share r_s² of the state in which each point broke (−1 while intact).
     pub failure_shear: Vec<[f64; 3]>,
+    /// Plastic slip of the friction return map at each point (m; [`crate::constitutive`]).
+    #[serde(default)]
+    pub slip_p: Vec<[f64; 3]>,
     /// Whether each interface element is wetted: damaged somewhere, or opened by the perforation
     /// (Carter leak-off starts there).
     pub wet: Vec<bool>,
