@@ -10,20 +10,25 @@ use monofrac::case::Case;
 use monofrac::model::Model;
 use monofrac::solve::Simulation;
 
-#[test]
-fn newton_is_quadratic_on_a_smooth_step() {
-    let sets = [
-        "stress.shmin_compressive=5e6".to_string(),
-        "stress.shmax_compressive=5e6".to_string(),
-    ];
-    let case = Case::load(
+/// The shipped toughness case with overrides.
+fn toughness_case(sets: &[&str]) -> Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Case::load(
         Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/cases/kgd_toughness.toml"
         )),
         &sets,
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn newton_is_quadratic_on_a_smooth_step() {
+    let case = toughness_case(&[
+        "stress.shmin_compressive=5e6",
+        "stress.shmax_compressive=5e6",
+    ]);
     let model = Model::new(case).unwrap();
     let mut sim = Simulation::new(model);
     // leave the start-up (the notch leaving the closed state), then one smooth inflation step
@@ -79,20 +84,12 @@ fn confining_stress_error_is_warned_about() {
 /// retry is lost.
 #[test]
 fn secant_without_descent_is_retried_with_the_consistent_tangent() {
-    let sets = [
-        "injection.rate=1e-1".to_string(),
-        "time.end=0.05".to_string(),
-        "time.output_times=[0.05]".to_string(),
-        "verify.times=[0.05]".to_string(),
-    ];
-    let case = Case::load(
-        Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/cases/kgd_toughness.toml"
-        )),
-        &sets,
-    )
-    .unwrap();
+    let case = toughness_case(&[
+        "injection.rate=1e-1",
+        "time.end=0.05",
+        "time.output_times=[0.05]",
+        "verify.times=[0.05]",
+    ]);
     let mut sim = Simulation::new(Model::new(case).unwrap());
     sim.advance_to(0.05, &mut |_, _| {}).unwrap();
     let c = &sim.counters;

@@ -243,6 +243,31 @@ mod tests {
         }
     }
 
+    /// Central finite differences of the traction against the law's tangent at one state, to
+    /// 1e-5 of the penalty stiffness (a relative step of 1e-7: truncation ~1e-14 on a smooth
+    /// branch, the states are chosen away from the kinks).
+    fn assert_tangent(l: &CohesiveLaw, ds: f64, dn: f64, dold: f64, sp: f64, dt: f64) {
+        let r = l.respond_full(ds, dn, dold, sp, false, dt);
+        let h = 1e-7 * (ds.abs() + dn.abs());
+        for j in 0..2 {
+            let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
+            let p = l
+                .respond_full(ds + ps, dn + pn, dold, sp, false, dt)
+                .traction;
+            let m = l
+                .respond_full(ds - ps, dn - pn, dold, sp, false, dt)
+                .traction;
+            for i in 0..2 {
+                let fd = (p[i] - m[i]) / (2.0 * h);
+                assert!(
+                    (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
+                    "state ({ds}, {dn}) D {dold} s_p {sp} dt {dt}: dT{i}/dδ{j} exact {} fd {fd}",
+                    r.tangent[i][j]
+                );
+            }
+        }
+    }
+
     #[test]
     fn mode_i_peak_and_dissipated_energy() {
         let l = law();
@@ -304,22 +329,7 @@ mod tests {
             (1e-7, -2e-6, 0.3),           // compression with shear
         ];
         for &(ds, dn, dold) in &cases {
-            let r = l.respond(ds, dn, dold);
-            let h = 1e-7 * (ds.abs() + dn.abs());
-            for j in 0..2 {
-                let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
-                let p = l.respond(ds + ps, dn + pn, dold).traction;
-                let m = l.respond(ds - ps, dn - pn, dold).traction;
-                for i in 0..2 {
-                    let fd = (p[i] - m[i]) / (2.0 * h);
-                    let scale = l.k;
-                    assert!(
-                        (fd - r.tangent[i][j]).abs() <= 1e-5 * scale,
-                        "case {ds} {dn} {dold}: dT{i}/dδ{j} exact {} fd {fd}",
-                        r.tangent[i][j]
-                    );
-                }
-            }
+            assert_tangent(&l, ds, dn, dold, 0.0, f64::INFINITY);
         }
     }
 
@@ -370,22 +380,11 @@ mod tests {
         assert!((big - inviscid).abs() < 1e-9);
         // consistent tangent on the viscous loading branch against central differences
         for &(ds, dn, dold, dt) in &[(0.0, mid, 0.0, 2e-4), (0.1 * df, 0.4 * df, 0.1, 5e-3)] {
-            let r = l.respond_dt(ds, dn, dold, false, dt);
-            assert!(r.damage > dold, "loading branch");
-            let h = 1e-7 * (ds + dn);
-            for j in 0..2 {
-                let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
-                let p = l.respond_dt(ds + ps, dn + pn, dold, false, dt).traction;
-                let m = l.respond_dt(ds - ps, dn - pn, dold, false, dt).traction;
-                for i in 0..2 {
-                    let fd = (p[i] - m[i]) / (2.0 * h);
-                    assert!(
-                        (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
-                        "dT{i}/dδ{j} exact {} fd {fd}",
-                        r.tangent[i][j]
-                    );
-                }
-            }
+            assert!(
+                l.respond_dt(ds, dn, dold, false, dt).damage > dold,
+                "loading branch"
+            );
+            assert_tangent(&l, ds, dn, dold, 0.0, dt);
         }
     }
 
@@ -432,25 +431,7 @@ mod tests {
             (-3.0 * limit / l.k, 0.7, 1e-6),
             (0.2 * limit / l.k, 0.4, -1e-7),
         ] {
-            let r = l.respond_full(ds, dn, dold, sp, false, 1.0);
-            let h = 1e-7 * (ds.abs() + dn.abs());
-            for j in 0..2 {
-                let (ps, pn) = if j == 0 { (h, 0.0) } else { (0.0, h) };
-                let p = l
-                    .respond_full(ds + ps, dn + pn, dold, sp, false, 1.0)
-                    .traction;
-                let m = l
-                    .respond_full(ds - ps, dn - pn, dold, sp, false, 1.0)
-                    .traction;
-                for i in 0..2 {
-                    let fd = (p[i] - m[i]) / (2.0 * h);
-                    assert!(
-                        (fd - r.tangent[i][j]).abs() <= 1e-5 * l.k,
-                        "ds {ds} D {dold}: dT{i}/dδ{j} exact {} fd {fd}",
-                        r.tangent[i][j]
-                    );
-                }
-            }
+            assert_tangent(&l, ds, dn, dold, sp, 1.0);
         }
     }
 }

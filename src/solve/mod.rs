@@ -989,14 +989,11 @@ impl Simulation {
 
     /// Fluid content of the modelled fracture (m²).
     pub fn fracture_volume(&self) -> f64 {
-        let Some(st) = &self.model.storage else {
-            return 0.0;
-        };
         // the committed content of every element the storage term integrated in the last step
         // (on lines the whole hydraulic path), so the balance closes: intact interfaces
         // stretched elastically ahead of the tip hold a film δ_n ≤ σ_t/k; an element that joins
-        // the set later starts from zero and its film is filled by the flow
-        let _ = st;
+        // the set later starts from zero and its film is filled by the flow (zero without a
+        // fluid: no storage term fills `mass`)
         self.hist.mass.iter().map(|m| m[0] + m[1]).sum()
     }
 
