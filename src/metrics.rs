@@ -66,6 +66,28 @@ pub struct FractureMetrics {
     pub fracture_volume_model: f64,
 }
 
+/// How interface element `e` (with `npt` points) has failed: not fully broken, or broken in
+/// tension or in shear (the shear share r_s² of the states in which its points broke, averaged,
+/// above 1/2). The one classification of the metrics, the `failure` field and the figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Failure {
+    Intact = 0,
+    Tensile = 1,
+    Shear = 2,
+}
+
+pub fn failure(h: &History, e: usize, npt: usize) -> Failure {
+    if !(0..npt).all(|k| h.ratio[e][k] >= 1.0) {
+        return Failure::Intact;
+    }
+    let sh: f64 = (0..npt).map(|k| h.failure_shear[e][k]).sum::<f64>() / npt as f64;
+    if sh > 0.5 {
+        Failure::Shear
+    } else {
+        Failure::Tensile
+    }
+}
+
 /// Computes the metrics of state `x` with history `h` (damage already committed or trial).
 pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetrics {
     let mut m = FractureMetrics::default();
@@ -74,17 +96,16 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     if ne == 0 {
         return m;
     }
-    let broken = |e: usize| (0..geo.elems[e].npt).all(|k| h.ratio[e][k] >= 1.0);
+    let broken = |e: usize| failure(h, e, geo.elems[e].npt) != Failure::Intact;
     for e in 0..ne {
         let g = &geo.elems[e];
+        match failure(h, e, g.npt) {
+            Failure::Intact => {}
+            Failure::Tensile => m.tensile_failures += 1,
+            Failure::Shear => m.shear_failures += 1,
+        }
         if broken(e) {
             m.network_length_m += g.length;
-            let sh: f64 = (0..g.npt).map(|k| h.failure_shear[e][k]).sum::<f64>() / g.npt as f64;
-            if sh > 0.5 {
-                m.shear_failures += 1;
-            } else {
-                m.tensile_failures += 1;
-            }
         }
         if (0..g.npt).any(|k| h.damage[e][k] > 0.0 && h.damage[e][k] < 1.0) {
             m.process_zone_elements += 1;
@@ -238,28 +259,8 @@ fn broken_paths(
         }
     }
     m.branch_count = (0..np).filter(|&i| i != inj && degree[i] == 1).count();
-    // longest shortest path along broken elements (Dijkstra from the injection node)
-    let mut dist = vec![f64::INFINITY; np];
-    let mut prev = vec![usize::MAX; np];
-    dist[inj] = 0.0;
-    let mut heap = std::collections::BinaryHeap::new();
-    heap.push(std::cmp::Reverse((Ord64(0.0), inj)));
-    while let Some(std::cmp::Reverse((Ord64(d), v))) = heap.pop() {
-        if d > dist[v] {
-            continue;
-        }
-        for &(w, e) in &model.padj[v] {
-            if !broken(e) {
-                continue;
-            }
-            let nd = d + geo.elems[e].length;
-            if nd < dist[w] {
-                dist[w] = nd;
-                prev[w] = v;
-                heap.push(std::cmp::Reverse((Ord64(nd), w)));
-            }
-        }
-    }
+    // longest shortest path along broken elements
+    let (dist, prev) = crate::model::network_distances(&model.padj, geo, inj, broken);
     let Some(tip) = (0..np)
         .filter(|&i| dist[i].is_finite() && i != inj)
         .max_by(|&a, &b| dist[a].total_cmp(&dist[b]))
@@ -279,15 +280,4 @@ fn broken_paths(
     let az = model.case.stress.shmax_azimuth_deg;
     let d = (chord - az).rem_euclid(180.0);
     m.final_angle_to_shmax_deg = d.min(180.0 - d);
-}
-
-/// A totally ordered f64 for the heap (distances are finite and non-negative).
-#[derive(Clone, Copy, PartialEq, PartialOrd)]
-struct Ord64(f64);
-impl Eq for Ord64 {}
-#[allow(clippy::derive_ord_xor_partial_ord)]
-impl Ord for Ord64 {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
-    }
 }

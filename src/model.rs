@@ -119,12 +119,18 @@ pub struct Model {
     /// Point probes, located in the mesh.
     pub probes: Vec<crate::probes::Located>,
     pub warnings: Vec<String>,
-    /// Cohesive process-zone length over the interface element size (∞ without interfaces):
-    /// below ~2 the softening is unresolved and a failed step says so.
-    pub process_zone_elements: f64,
 }
 
 impl Model {
+    /// Cohesive process-zone length l_cz over the interface element size h_f (∞ without
+    /// interfaces): below ~2 the softening is unresolved (a warning at build, a hint when a step
+    /// fails).
+    pub fn process_zone_elements(&self) -> f64 {
+        self.law.map_or(f64::INFINITY, |l| {
+            l.process_zone_length(self.e_prime) / self.h_frac
+        })
+    }
+
     /// Builds the model of `case`.
     ///
     /// # Errors
@@ -352,7 +358,6 @@ impl Model {
         }
 
         // ---- cohesive law
-        let mut process_zone_elements = f64::INFINITY;
         let law = if mesh.interfaces.elements.is_empty() {
             None
         } else {
@@ -383,7 +388,6 @@ impl Model {
             }
             let lcz = law.process_zone_length(e_prime);
             let per_elem = lcz / h_frac;
-            process_zone_elements = per_elem;
             if per_elem < 2.0 {
                 warnings.push(format!(
                     "cohesive process zone under-resolved: l_cz = (π/8) E' G_c / σ_t² = {lcz:.4} m spans {per_elem:.2} interface elements (h = {h_frac:.4} m); the apparent toughness depends on the mesh (refine, or lower cohesive.tensile_strength)"
@@ -422,23 +426,7 @@ impl Model {
                     inj.point, p[0], p[1], case.mesh.fracture_paths
                 ))
             })?;
-            // Dijkstra along interface elements
-            let mut heap = BinaryHeap::new();
-            dist_inj[pn] = 0.0;
-            heap.push(std::cmp::Reverse((ordered(0.0), pn)));
-            while let Some(std::cmp::Reverse((d, v))) = heap.pop() {
-                let d = d.0;
-                if d > dist_inj[v] {
-                    continue;
-                }
-                for &(w, e) in &padj[v] {
-                    let nd = d + geo0.elems[e].length;
-                    if nd < dist_inj[w] {
-                        dist_inj[w] = nd;
-                        heap.push(std::cmp::Reverse((ordered(nd), w)));
-                    }
-                }
-            }
+            dist_inj = network_distances(&padj, &geo0, pn, |_| true).0;
             let e0 = padj[pn].first().map(|&(_, e)| e).unwrap_or(0);
             let gq = &geo0.elems[e0];
             let k = if gq.pnodes[0] == pn { 0 } else { 1 };
@@ -849,7 +837,6 @@ impl Model {
             matrix_inflow_rate,
             probes: Vec::new(),
             warnings,
-            process_zone_elements,
         };
         model.probes = crate::probes::locate(&model, &model.case.probes).map_err(cerr)?;
         Ok(model)
@@ -912,20 +899,49 @@ fn outward_normal(mesh: &Mesh, e: &crate::mesh::GroupEdge) -> [f64; 2] {
     nrm
 }
 
-/// f64 with a total order, for the Dijkstra heap.
-#[derive(Clone, Copy, PartialEq)]
-struct Ord64(f64);
-impl Eq for Ord64 {}
-impl PartialOrd for Ord64 {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
+/// Shortest distances (m) along the interface elements from pressure node `from`, through the
+/// elements `pass` lets through (Dijkstra over `padj`: (neighbour, element) per node), and each
+/// node's predecessor on its shortest path (`usize::MAX` for `from` and unreached nodes).
+pub fn network_distances(
+    padj: &[Vec<(usize, usize)>],
+    geo: &InterfaceGeometry,
+    from: usize,
+    pass: impl Fn(usize) -> bool,
+) -> (Vec<f64>, Vec<usize>) {
+    /// f64 with a total order, for the heap (distances are finite and non-negative).
+    #[derive(Clone, Copy, PartialEq)]
+    struct Ord64(f64);
+    impl Eq for Ord64 {}
+    impl PartialOrd for Ord64 {
+        fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+            Some(self.cmp(o))
+        }
     }
-}
-impl Ord for Ord64 {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
+    impl Ord for Ord64 {
+        fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+            self.0.total_cmp(&o.0)
+        }
     }
-}
-fn ordered(x: f64) -> Ord64 {
-    Ord64(x)
+    let mut dist = vec![f64::INFINITY; padj.len()];
+    let mut prev = vec![usize::MAX; padj.len()];
+    let mut heap = BinaryHeap::new();
+    dist[from] = 0.0;
+    heap.push(std::cmp::Reverse((Ord64(0.0), from)));
+    while let Some(std::cmp::Reverse((Ord64(d), v))) = heap.pop() {
+        if d > dist[v] {
+            continue;
+        }
+        for &(w, e) in &padj[v] {
+            if !pass(e) {
+                continue;
+            }
+            let nd = d + geo.elems[e].length;
+            if nd < dist[w] {
+                dist[w] = nd;
+                prev[w] = v;
+                heap.push(std::cmp::Reverse((Ord64(nd), w)));
+            }
+        }
+    }
+    (dist, prev)
 }

@@ -680,7 +680,7 @@ fn build_summary(
                 tensile_strength_pa: l.sigma_t,
                 fracture_energy_j_per_m2: l.g_ic,
                 process_zone_length_m: lcz,
-                process_zone_elements_estimate: lcz / m.h_frac,
+                process_zone_elements_estimate: m.process_zone_elements(),
                 process_zone_elements_measured: pz_max,
             }
         }),
@@ -793,6 +793,7 @@ fn fracture_geometry_figure(
     path: &Path,
     sim: &Simulation,
 ) -> Result<(), crate::output::vtu::OutputError> {
+    use crate::metrics::Failure;
     use crate::output::plot::{segment_plot, Segment};
     let m = &sim.model;
     let h = &sim.hist;
@@ -822,16 +823,12 @@ fn fracture_geometry_figure(
                 ];
             }
         }
-        let broken = (0..g.npt).all(|k| h.ratio[e][k] >= 1.0);
-        let sh = (0..g.npt).map(|k| h.failure_shear[e][k]).sum::<f64>() / g.npt as f64;
-        let (color, width) = if broken {
-            (if sh > 0.5 { shear } else { tensile }, 3)
-        } else if (0..g.npt).any(|k| h.damage[e][k] > 0.0) {
-            (damaged, 1)
-        } else if ifs.on_line(e) {
-            (line, 1)
-        } else {
-            continue;
+        let (color, width) = match crate::metrics::failure(h, e, g.npt) {
+            Failure::Tensile => (tensile, 3),
+            Failure::Shear => (shear, 3),
+            Failure::Intact if (0..g.npt).any(|k| h.damage[e][k] > 0.0) => (damaged, 1),
+            Failure::Intact if ifs.on_line(e) => (line, 1),
+            Failure::Intact => continue,
         };
         segs.push(Segment { a, b, color, width });
     }

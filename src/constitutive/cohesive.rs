@@ -3,7 +3,9 @@
 //! Local jump `δ = (δ_s, δ_n)` (tangential, normal; opening positive), penalty stiffness `k`:
 //!
 //! - traction `T_s = (1 − D) k δ_s`, `T_n = (1 − D) k δ_n` for `δ_n ≥ 0` and `T_n = k δ_n` in
-//!   compression (penalty contact, never damaged);
+//!   compression (penalty contact, never damaged), where the damaged fraction also carries a
+//!   Coulomb friction traction: `T_s = (1 − D) k δ_s + D T_f`, `T_f` the return map of
+//!   `k (δ_s − s_p)` onto `|T_f| ≤ c_r + μ (−T_n)` with the plastic slip `s_p` as history;
 //! - effective separation `δ_m = sqrt(<δ_n>² + δ_s²)`, mode mix `r_n = <δ_n>/δ_m`,
 //!   `r_s = |δ_s|/δ_m`;
 //! - onset (quadratic stress criterion `(T_n/σ_t)² + (T_s/τ_max)² = 1` on the elastic branch):
@@ -13,7 +15,8 @@
 //!   `G_c(mix) = [(r_n²/G_Ic)^m + (r_s²/G_IIc)^m]^(−1/m)`, `δ_fm = 2 G_c / (k δ_0m)`;
 //! - damage `D = max(D_old, clamp(δ_fm (δ_m − δ_0m) / (δ_m (δ_fm − δ_0m)), 0, 1))`: the history
 //!   variable is D itself, committed only when a step converges (Camanho & Dávila 2002 for the
-//!   mixed-mode law; DESIGN.md §2).
+//!   mixed-mode law; DESIGN.md §2); with a viscosity η it moves `Δt/(η + Δt)` of the way per
+//!   step (Gao & Bower 2004).
 //!
 //! The tangent is exact: the law is written once, generic over a dual number, and evaluated with
 //! a two-component forward-mode dual (num-dual) seeded in `(δ_s, δ_n)`. On the loading branch
@@ -126,26 +129,15 @@ impl CohesiveLaw {
     /// As [`CohesiveLaw::respond`]; with `secant` the tangent omits `∂D/∂δ` (the secant
     /// stiffness), which Newton uses while the loading pattern of the points is still changing.
     pub fn respond_with(&self, ds: f64, dn: f64, d_old: f64, secant: bool) -> CohesiveResponse {
-        self.respond_dt(ds, dn, d_old, secant, f64::INFINITY)
+        self.respond_full(ds, dn, d_old, 0.0, secant, f64::INFINITY)
     }
 
-    /// As [`CohesiveLaw::respond_with`] at the end of a step of length `dt` (s): with a
-    /// viscosity η > 0 the damage moves only the fraction `dt/(η + dt)` of the way to its
-    /// rate-independent value in one step, so a softening point that would snap (a process
-    /// zone smaller than an element) is followed in time instead of failing Newton.
-    pub fn respond_dt(
-        &self,
-        ds: f64,
-        dn: f64,
-        d_old: f64,
-        secant: bool,
-        step: f64,
-    ) -> CohesiveResponse {
-        self.respond_full(ds, dn, d_old, 0.0, secant, step)
-    }
-
-    /// As [`CohesiveLaw::respond_dt`] with the committed plastic slip `sp_old` of the friction
-    /// return map (only the traction and `plastic_slip` depend on it; the damage does not).
+    /// As [`CohesiveLaw::respond_with`] at the end of a step of length `step` (s) and with the
+    /// committed plastic slip `sp_old` of the friction return map. With a viscosity η > 0 the
+    /// damage moves only the fraction `step/(η + step)` of the way to its rate-independent value
+    /// in one step, so a softening point that would snap (a process zone smaller than an
+    /// element) is followed in time instead of failing Newton. Only the traction and
+    /// `plastic_slip` depend on `sp_old`; the damage does not.
     pub fn respond_full(
         &self,
         ds: f64,
@@ -366,22 +358,26 @@ mod tests {
         let inviscid = l.respond(0.0, mid, 0.0).damage;
         l.viscosity = 1e-3;
         // one step of dt = η: half way (backward Euler on dD/dt = (D_trial − D)/η)
-        let r = l.respond_dt(0.0, mid, 0.0, false, 1e-3);
+        let r = l.respond_full(0.0, mid, 0.0, 0.0, false, 1e-3);
         assert!((r.damage - 0.5 * inviscid).abs() < 1e-12 * inviscid);
         // repeated steps at the same opening relax to the rate-independent damage
         let mut d = 0.0;
         for _ in 0..60 {
-            d = l.respond_dt(0.0, mid, d, false, 1e-3).damage;
+            d = l.respond_full(0.0, mid, d, 0.0, false, 1e-3).damage;
         }
         assert!((d - inviscid).abs() < 1e-12, "{d} vs {inviscid}");
         // unloading never heals, and a huge step recovers the rate-independent law
-        assert_eq!(l.respond_dt(0.0, 0.5 * mid, 0.99, false, 1e-3).damage, 0.99);
-        let big = l.respond_dt(0.0, mid, 0.0, false, 1e9).damage;
+        assert_eq!(
+            l.respond_full(0.0, 0.5 * mid, 0.99, 0.0, false, 1e-3)
+                .damage,
+            0.99
+        );
+        let big = l.respond_full(0.0, mid, 0.0, 0.0, false, 1e9).damage;
         assert!((big - inviscid).abs() < 1e-9);
         // consistent tangent on the viscous loading branch against central differences
         for &(ds, dn, dold, dt) in &[(0.0, mid, 0.0, 2e-4), (0.1 * df, 0.4 * df, 0.1, 5e-3)] {
             assert!(
-                l.respond_dt(ds, dn, dold, false, dt).damage > dold,
+                l.respond_full(ds, dn, dold, 0.0, false, dt).damage > dold,
                 "loading branch"
             );
             assert_tangent(&l, ds, dn, dold, 0.0, dt);

@@ -259,18 +259,7 @@ impl FieldWriter {
                 }
                 lines.push((lkind, (first..first + g.npt).collect()));
                 wet.push(i32::from(sim.hist.wet.get(e).copied().unwrap_or(false)));
-                let broken = (0..g.npt).all(|k| sim.hist.ratio[e][k] >= 1.0);
-                let sh: f64 = (0..g.npt)
-                    .map(|k| sim.hist.failure_shear[e][k])
-                    .sum::<f64>()
-                    / g.npt as f64;
-                failure.push(if !broken {
-                    0
-                } else if sh > 0.5 {
-                    2
-                } else {
-                    1
-                });
+                failure.push(crate::metrics::failure(&sim.hist, e, g.npt) as i32);
             }
             let frac_mesh = VtuMesh {
                 points: &pts,

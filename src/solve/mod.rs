@@ -122,9 +122,23 @@ pub struct StepReport {
     pub residual_history: Vec<[f64; 3]>,
 }
 
+/// Which way a step failed (what the step control and the counters act on).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FailureKind {
+    /// The process-zone tip advanced more than `time.max_tip_advance_elements`.
+    TipAdvance,
+    /// Newton ran out of iterations.
+    MaxIterations,
+    /// The line search found no descent along the consistent direction, twice.
+    NoDescent,
+    /// A linear-solver failure or a non-finite residual.
+    Other,
+}
+
 /// Why Newton stopped without converging.
 #[derive(Clone, Debug)]
 pub struct NewtonFailure {
+    pub kind: FailureKind,
     pub reason: String,
     pub res_u: f64,
     pub res_p: f64,
@@ -596,6 +610,7 @@ impl Simulation {
             }
             if !ru.is_finite() || !rp.is_finite() || !rm.is_finite() {
                 return Err(NewtonFailure {
+                    kind: FailureKind::Other,
                     reason: "non-finite residual".into(),
                     res_u: ru,
                     res_p: rp,
@@ -625,6 +640,7 @@ impl Simulation {
             }
             if it >= self.settings.max_iterations {
                 return Err(NewtonFailure {
+                    kind: FailureKind::MaxIterations,
                     reason: format!("no convergence in {it} Newton iterations"),
                     res_u: ru,
                     res_p: rp,
@@ -688,6 +704,7 @@ impl Simulation {
             };
             if let Err(e) = fac {
                 return Err(NewtonFailure {
+                    kind: FailureKind::Other,
                     reason: e.to_string(),
                     res_u: ru,
                     res_p: rp,
@@ -704,6 +721,7 @@ impl Simulation {
             self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
             if let Err(e) = solved {
                 return Err(NewtonFailure {
+                    kind: FailureKind::Other,
                     reason: e.to_string(),
                     res_u: ru,
                     res_p: rp,
@@ -765,6 +783,7 @@ impl Simulation {
                     bad_dirs += 1;
                     if bad_dirs >= 2 {
                         return Err(NewtonFailure {
+                            kind: FailureKind::NoDescent,
                             reason: "line search found no descent".into(),
                             res_u: ru,
                             res_p: rp,
@@ -831,7 +850,7 @@ impl Simulation {
                 for (k, dk) in d.iter_mut().enumerate().take(geo.elems[e].npt) {
                     let j = geo.jump(e, k, x);
                     *dk = law
-                        .respond_dt(j[0], j[1], self.hist.damage[e][k], false, dt)
+                        .respond_full(j[0], j[1], self.hist.damage[e][k], 0.0, false, dt)
                         .damage;
                 }
                 d
@@ -865,6 +884,7 @@ impl Simulation {
             .count();
         if newly_wet as f64 > self.settings.max_tip_advance && dt > self.settings.dt_min * 1.0001 {
             return Err(NewtonFailure {
+                kind: FailureKind::TipAdvance,
                 reason: format!(
                     "tip advanced {newly_wet} elements (limit {})",
                     self.settings.max_tip_advance
@@ -931,12 +951,10 @@ impl Simulation {
             for e in 0..geo.elems.len() {
                 for k in 0..geo.elems[e].npt {
                     let j = geo.jump(e, k, &x);
-                    let sp = self.hist.slip_p.get(e).map_or(0.0, |s| s[k]);
-                    let r = law.respond_full(j[0], j[1], self.hist.damage[e][k], sp, false, dt);
+                    let (d0, sp) = (self.hist.damage[e][k], self.hist.slip_p[e][k]);
+                    let r = law.respond_full(j[0], j[1], d0, sp, false, dt);
                     self.hist.damage[e][k] = r.damage;
-                    if let Some(s) = self.hist.slip_p.get_mut(e) {
-                        s[k] = r.plastic_slip;
-                    }
+                    self.hist.slip_p[e][k] = r.plastic_slip;
                     if r.ratio >= 1.0 && self.hist.ratio[e][k] < 1.0 {
                         self.hist.failure_shear[e][k] = r.shear_share;
                     }
@@ -1067,7 +1085,7 @@ impl Simulation {
                     Err(f)
                         if predictor
                             && self.counters.steps > 0
-                            && !f.reason.starts_with("tip advanced") =>
+                            && f.kind != FailureKind::TipAdvance =>
                     {
                         // The extrapolated guess can land across a kink (a contact or a
                         // friction return map) Newton does not come back from; retry the same
@@ -1079,22 +1097,19 @@ impl Simulation {
                         cuts += 1;
                         self.counters.rejected_steps += 1;
                         let c = &mut self.counters;
-                        if f.reason.starts_with("tip advanced") {
-                            c.cuts_tip_advance += 1;
-                        } else if f.reason.starts_with("no convergence") {
-                            c.cuts_max_iterations += 1;
-                        } else if f.reason.starts_with("line search") {
-                            c.cuts_no_descent += 1;
-                        } else {
-                            c.cuts_other += 1;
-                        }
+                        *match f.kind {
+                            FailureKind::TipAdvance => &mut c.cuts_tip_advance,
+                            FailureKind::MaxIterations => &mut c.cuts_max_iterations,
+                            FailureKind::NoDescent => &mut c.cuts_no_descent,
+                            FailureKind::Other => &mut c.cuts_other,
+                        } += 1;
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
                             self.timing.total_s += t_start.elapsed().as_secs_f64();
-                            let pz = self.model.process_zone_elements;
+                            let pz = self.model.process_zone_elements();
                             let hint = if pz < 2.0
                                 && self.model.law.is_some_and(|l| l.viscosity == 0.0)
                             {
-                                format!("; the cohesive process zone spans {pz:.2} interface elements, so a point snaps from onset to failure inside one element and no step follows it: refine the path, lower cohesive.tensile_strength, or regularise with cohesive.viscosity (s, ≪ the run's time scale)")
+                                format!("; the cohesive process zone spans {pz:.2} interface elements, so a point snaps from onset to failure inside one element and no step follows it: refine the path, lower cohesive.tensile_strength, or regularise with cohesive.viscosity (s, small against σ_t/(k δ̇), the time a point takes from onset to half damage: docs/stability.md)")
                             } else {
                                 String::new()
                             };
@@ -1103,7 +1118,7 @@ impl Simulation {
                                 self.t, dt, cuts - 1, f.reason, f.res_u, f.res_p, f.res_m
                             ));
                         }
-                        let shrink = if f.reason.starts_with("tip advanced") {
+                        let shrink = if f.kind == FailureKind::TipAdvance {
                             0.4
                         } else {
                             0.5

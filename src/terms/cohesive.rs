@@ -43,7 +43,7 @@ impl Term for Cohesive {
                 d[0],
                 d[1],
                 ctx.hist.damage[e][q],
-                ctx.hist.slip_p.get(e).map_or(0.0, |s| s[q]),
+                ctx.hist.slip_p[e][q],
                 ctx.secant,
                 ctx.dt,
             );
