@@ -67,6 +67,10 @@ pub struct Scales {
 /// 0.05 m; docs/verification.md).
 pub const FRONT_JUMP_FIT: f64 = 0.12;
 
+/// Default allowable elastic slip of the friction's stick branch, as a fraction of the median
+/// interface element length (Abaqus' default for penalty friction, F_f = 0.005).
+pub const ELASTIC_SLIP_FRACTION: f64 = 0.005;
+
 /// The injection point.
 #[derive(Clone, Debug)]
 pub struct InjectionPoint {
@@ -378,6 +382,8 @@ impl Model {
                 viscosity: co.viscosity.unwrap_or(0.0),
                 friction: co.friction_angle_deg.unwrap_or(0.0).to_radians().tan(),
                 residual_cohesion: co.residual_cohesion.unwrap_or(0.0),
+                elastic_slip: co.elastic_slip.unwrap_or(ELASTIC_SLIP_FRACTION * h_frac),
+                contact_smoothing: co.contact_smoothing.unwrap_or(0.0),
             };
             let (d0, df) = law.mode_i_openings();
             if df <= d0 {
@@ -510,7 +516,9 @@ impl Model {
                 // effective traction T' = σ0·n + ω p0 n with the fluid at the closure pressure
                 // p0 = −tn where it acts (notch, perforation): zero normal effective traction.
                 let tn_eff = tn * (1.0 - omega0[e]);
-                g.delta_init[q] = [ts / k_law, tn_eff / k_law];
+                g.delta_init[q] = law.map_or([ts / k_law, tn_eff / k_law], |l| {
+                    l.initial_opening(ts, tn_eff, hist0.damage[e][q])
+                });
                 // the front-jump estimate concerns the path the fracture follows: the lines
                 // where there are any (a fracturable region has edges in every direction)
                 if mesh.interfaces.on_line(e) || mesh.interfaces.n_lines == 0 {

@@ -22,7 +22,22 @@ fn free_case(sets: &[&str]) -> Case {
 /// active ring around it), with a small perturbation so no point sits exactly on a kink.
 #[test]
 fn free_path_terms_match_finite_differences_at_the_start() {
-    let sim = Simulation::new(Model::new(free_case(&[])).unwrap());
+    fd_check_at_start(&[]);
+}
+
+/// The same under a confining S_hmin (the stress-difference study's stresses): every zone edge
+/// starts compressed and every pressure node at its own closure stress.
+#[test]
+fn confined_free_path_terms_match_finite_differences_at_the_start() {
+    fd_check_at_start(&[
+        "stress.shmin_compressive=10e6",
+        "stress.shmax_compressive=12e6",
+        "fluid.viscosity=1e-3",
+    ]);
+}
+
+fn fd_check_at_start(sets: &[&str]) {
+    let sim = Simulation::new(Model::new(free_case(sets)).unwrap());
     let m = &sim.model;
     let mut x = sim.x.clone();
     let mut seed = 99u64;

@@ -131,12 +131,13 @@ fn block_starts_sliding_at_the_coulomb_load() {
 }
 
 /// (d): a closed broken crack under compression carries the far-field stress, with the
-/// penetration the penalty gives, σ/k.
+/// penetration the penalty gives, σ/k plus half the contact rounding width g.
 #[test]
 fn closed_crack_carries_the_far_field_stress() {
     let mut sim = block(0.0, true);
     sim.advance_to(1.0, &mut |_, _| {}).unwrap();
-    let k = sim.model.law.unwrap().k;
+    let law = sim.model.law.unwrap();
+    let (k, g) = (law.k, law.contact_smoothing);
     let m = &sim.model;
     for t in tractions(&sim) {
         assert!(
@@ -149,10 +150,10 @@ fn closed_crack_carries_the_far_field_stress() {
     for e in 0..m.geo.elems.len() {
         for q in 0..m.geo.elems[e].npt {
             let dn = m.geo.jump(e, q, &sim.x)[1];
+            let expected = SIGMA / k + 0.5 * g;
             assert!(
-                (dn + SIGMA / k).abs() <= 1e-6 * SIGMA / k,
-                "penetration {dn} against σ/k = {}",
-                SIGMA / k
+                (dn + expected).abs() <= 1e-6 * expected,
+                "penetration {dn} against σ/k + g/2 = {expected}"
             );
         }
     }

@@ -251,6 +251,23 @@ fn frictional_cohesive_term_matches_finite_differences() {
             "mesh.refine=2",
             "cohesive.friction_angle_deg=30",
             "cohesive.residual_cohesion=2e5",
+            "cohesive.elastic_slip=0",
+        ],
+    );
+}
+
+/// The same with the soft stick branch of an allowable elastic slip (stick stiffness
+/// limit/γ_c, coupled to the normal opening): γ_c = 1e-7 m is of the order of the state's
+/// slips and of limit/k, so stick and slip are both visited (asserted in `check_with`).
+#[test]
+fn soft_stick_frictional_cohesive_term_matches_finite_differences() {
+    check_with(
+        2,
+        &[
+            "mesh.refine=2",
+            "cohesive.friction_angle_deg=30",
+            "cohesive.residual_cohesion=2e5",
+            "cohesive.elastic_slip=1e-7",
         ],
     );
 }

@@ -312,6 +312,13 @@ pub struct Cohesive {
     pub friction_angle_deg: Option<f64>,
     /// Residual cohesion c_r (Pa) of damaged interfaces in contact, default 0.
     pub residual_cohesion: Option<f64>,
+    /// Allowable elastic slip γ_c (m) of the friction's stick branch, default 0.005 × the
+    /// median interface element length (Abaqus' penalty friction): below the contact pressure
+    /// at which c_r + tan φ σ_n = k γ_c the stick stiffness is the limit over γ_c, not k.
+    pub elastic_slip: Option<f64>,
+    /// Width g (m) of the C¹ rounding of a damaged interface's contact at zero opening,
+    /// default 0 (sharp penalty): a closed crack penetrates by σ/k + g/2.
+    pub contact_smoothing: Option<f64>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
@@ -547,8 +554,22 @@ impl Case {
             for s in sets {
                 overrides::apply(&mut value, s).map_err(|m| cerr(format!("--set {s}: {m}")))?;
             }
-            let v = toml::Value::Table(value);
-            Case::deserialize(v).map_err(|e| cerr(format!("after --set: {}", e.message())))?
+            match Case::deserialize(toml::Value::Table(value)) {
+                Ok(c) => c,
+                Err(e) => {
+                    // name the override that made the case invalid: the first after which it
+                    // no longer deserializes
+                    let mut t: toml::Table = toml::from_str(text).unwrap_or_default();
+                    let culprit = sets.iter().find(|s| {
+                        overrides::apply(&mut t, s).is_ok()
+                            && Case::deserialize(toml::Value::Table(t.clone())).is_err()
+                    });
+                    return Err(cerr(match culprit {
+                        Some(s) => format!("--set {s}: {}", e.message()),
+                        None => format!("after --set: {}", e.message()),
+                    }));
+                }
+            }
         };
         case.mesh.file = resolve(path, &case.mesh.file);
         case.source = path.to_path_buf();
@@ -732,6 +753,12 @@ impl Case {
         }
         if let Some(v) = co.friction_angle_deg {
             c.range("cohesive.friction_angle_deg", v, 0.0, 89.0, true);
+        }
+        if let Some(v) = co.elastic_slip {
+            c.nonneg("cohesive.elastic_slip", v);
+        }
+        if let Some(v) = co.contact_smoothing {
+            c.nonneg("cohesive.contact_smoothing", v);
         }
         if let Some(v) = co.residual_cohesion {
             c.nonneg("cohesive.residual_cohesion", v);

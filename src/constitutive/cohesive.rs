@@ -2,8 +2,9 @@
 //!
 //! Local jump `δ = (δ_s, δ_n)` (tangential, normal; opening positive), penalty stiffness `k`:
 //!
-//! - traction `T_s = (1 − D) k δ_s`, `T_n = (1 − D) k δ_n` for `δ_n ≥ 0` and `T_n = k δ_n` in
-//!   compression (penalty contact, never damaged), where the damaged fraction also carries a
+//! - traction `T_s = (1 − D) k δ_s`, `T_n = (1 − D) k δ_n` for `δ_n ≥ 0` and
+//!   `T_n = (1 − D) k δ_n + D T_c(δ_n)` in compression (never damaged; `T_c` the penalty
+//!   contact `k δ_n`, rounded C¹ over a width g at zero opening), where the damaged fraction also carries a
 //!   Coulomb friction traction: `T_s = (1 − D) k δ_s + D T_f`, `T_f` the return map of
 //!   `k (δ_s − s_p)` onto `|T_f| ≤ c_r + μ (−T_n)` with the plastic slip `s_p` as history;
 //! - effective separation `δ_m = sqrt(<δ_n>² + δ_s²)`, mode mix `r_n = <δ_n>/δ_m`,
@@ -49,6 +50,20 @@ pub struct CohesiveLaw {
     /// with the plastic slip `s_p` a history variable (return map). 0 and 0: frictionless.
     pub friction: f64,
     pub residual_cohesion: f64,
+    /// Allowable elastic slip γ_c (m) of the friction's stick branch (Abaqus' penalty friction):
+    /// the stick stiffness is `min(k, (c_r + μ (−T_n)) / γ_c)`, so a point sticks while its
+    /// slip from `s_p` is below `max(γ_c, limit/k)`. Without it the stick window `limit/k`
+    /// shrinks to nothing as the contact pressure does, and a crack closing at its closure
+    /// stress (a fluid-filled notch at p = σ_n) flips between stick and slip on round-off:
+    /// Newton finds no descent. 0: stick stiffness k throughout.
+    pub elastic_slip: f64,
+    /// Width g (m) of the C¹ rounding of the damaged part's contact at zero opening: over
+    /// `−g < δ_n < 0` its normal traction is `−k δ_n²/(2g)`, beyond `k (δ_n + g/2)`, so the
+    /// normal stiffness of a broken point rises continuously from 0 (open) to k instead of
+    /// jumping. Without it a broken dry edge whose equilibrium sits at δ_n ≈ 0 switches between
+    /// open and closed on every Newton iteration and the step fails. A closed crack penetrates
+    /// by `σ/k + g/2`. 0: the sharp penalty `k δ_n`.
+    pub contact_smoothing: f64,
 }
 
 /// Response of the law at one integration point.
@@ -132,6 +147,32 @@ impl CohesiveLaw {
         self.respond_full(ds, dn, d_old, 0.0, secant, f64::INFINITY)
     }
 
+    /// The jump at which an intact (`damage` 0) or broken (1) point carries the traction
+    /// `(t_s, t_n)` with no plastic slip: the inverse of the law at the initial state (the
+    /// in-situ stress on every interface). A broken point in compression sits in the rounded
+    /// contact and carries its shear by stick friction, whose stiffness may be the soft
+    /// `limit/γ_c`; beyond the friction limit (or frictionless) the shear has no elastic
+    /// inverse and `t_s/k` is returned (the point will slide).
+    pub fn initial_opening(&self, ts: f64, tn: f64, damage: f64) -> [f64; 2] {
+        if damage < 1.0 || tn >= 0.0 {
+            return [ts / self.k, tn / self.k];
+        }
+        let g = self.contact_smoothing;
+        let dn = if tn < -0.5 * self.k * g {
+            tn / self.k - 0.5 * g
+        } else {
+            -(-2.0 * g * tn / self.k).sqrt()
+        };
+        let limit = -tn * self.friction + self.residual_cohesion;
+        let ds =
+            if ts.abs() <= limit && self.elastic_slip > 0.0 && limit < self.k * self.elastic_slip {
+                ts * self.elastic_slip / limit
+            } else {
+                ts / self.k
+            };
+        [ds, dn]
+    }
+
     /// As [`CohesiveLaw::respond_with`] at the end of a step of length `step` (s) and with the
     /// committed plastic slip `sp_old` of the friction return map. With a viscosity η > 0 the
     /// damage moves only the fraction `step/(η + step)` of the way to its rate-independent value
@@ -180,22 +221,40 @@ impl CohesiveLaw {
         let tn = if dn > 0.0 {
             one_m * n * self.k
         } else {
-            n * self.k
+            // intact part linear through zero; damaged part in (rounded) penalty contact
+            let g = self.contact_smoothing;
+            let contact = if g > 0.0 && dn > -g {
+                -(n * n) * (self.k / (2.0 * g))
+            } else {
+                (n + 0.5 * g) * self.k
+            };
+            one_m * n * self.k + dmg * contact
         };
         // Friction of the damaged part in contact: return map of the trial stick traction onto
         // |T_f| ≤ c_r + μ (−T_n).
         let mut plastic_slip = ds;
         let mut ts = one_m * s * self.k;
         if dn < 0.0 && (self.friction > 0.0 || self.residual_cohesion > 0.0) {
-            let trial = (s - sp_old) * self.k;
             let limit = -tn * self.friction + self.residual_cohesion;
-            let tf = if trial.re().abs() <= limit.re() {
+            // stick stiffness: the penalty k, or the limit over the allowable elastic slip
+            let soft = self.elastic_slip > 0.0 && limit.re() < self.k * self.elastic_slip;
+            let elastic = s - sp_old;
+            let trial = if soft {
+                limit * elastic / self.elastic_slip
+            } else {
+                elastic * self.k
+            };
+            let window = if soft {
+                self.elastic_slip
+            } else {
+                limit.re() / self.k
+            };
+            let tf = if elastic.re().abs() <= window {
                 plastic_slip = sp_old;
                 trial
             } else {
-                let t = limit * trial.re().signum();
-                plastic_slip = ds - t.re() / self.k;
-                t
+                plastic_slip = ds - window * elastic.re().signum();
+                limit * elastic.re().signum()
             };
             ts += dmg * tf;
         }
@@ -232,6 +291,8 @@ mod tests {
             viscosity: 0.0,
             friction: 0.0,
             residual_cohesion: 0.0,
+            elastic_slip: 0.0,
+            contact_smoothing: 0.0,
         }
     }
 
@@ -428,6 +489,90 @@ mod tests {
             (0.2 * limit / l.k, 0.4, -1e-7),
         ] {
             assert_tangent(&l, ds, dn, dold, sp, 1.0);
+        }
+    }
+
+    /// With an allowable elastic slip γ_c above limit/k the stick stiffness is limit/γ_c: the
+    /// traction is continuous in both openings (it vanishes with the contact pressure instead
+    /// of switching sign on a slip of round-off size), sticks up to γ_c, slides beyond, and the
+    /// tangent (which now couples the stick traction to the normal opening) is exact.
+    #[test]
+    fn elastic_slip_softens_the_stick_branch_near_zero_contact_pressure() {
+        let mut l = law();
+        l.friction = 0.6;
+        l.elastic_slip = 1e-4;
+        let dn = -1e-9; // σ_n = 1 kPa: limit 600 Pa, limit/k = 6e-10 m ≪ γ_c
+        let limit = 0.6 * l.k * 1e-9;
+        let stick = l.respond_full(0.5e-4, dn, 1.0, 0.0, false, 1.0);
+        assert!((stick.traction[0] - 0.5 * limit).abs() < 1e-9 * limit);
+        assert_eq!(stick.plastic_slip, 0.0);
+        let slide = l.respond_full(3e-4, dn, 1.0, 0.0, false, 1.0);
+        assert!((slide.traction[0] - limit).abs() < 1e-9 * limit);
+        assert!((slide.plastic_slip - 2e-4).abs() < 1e-18);
+        // continuous across the stick/slip boundary and at zero contact pressure
+        let a = l.respond_full(1e-4 * (1.0 - 1e-9), dn, 1.0, 0.0, false, 1.0);
+        let b = l.respond_full(1e-4 * (1.0 + 1e-9), dn, 1.0, 0.0, false, 1.0);
+        assert!((a.traction[0] - b.traction[0]).abs() < 1e-6 * limit);
+        let z = l.respond_full(0.5e-4, -1e-15, 1.0, 0.0, false, 1.0);
+        assert!(z.traction[0].abs() < 1e-5 * limit);
+        // high contact pressure: limit/k > γ_c, the penalty stick stiffness as before
+        let hard = l.respond_full(1e-6, -2e-4, 1.0, 0.0, false, 1.0); // limit 1.2e8 > k γ_c = 1e8
+        assert!((hard.traction[0] - l.k * 1e-6).abs() < 1e-9 * l.k * 1e-6);
+        for &(ds, dn, dold, sp) in &[
+            (0.5e-4, -1e-9, 1.0, 0.0),
+            (-0.7e-4, -3e-9, 0.6, 1e-5),
+            (3e-4, -1e-9, 1.0, 0.0),
+            (1e-6, -2e-4, 1.0, 0.0),
+        ] {
+            assert_tangent(&l, ds, dn, dold, sp, 1.0);
+        }
+    }
+
+    /// The rounded contact: zero traction and stiffness at zero opening, k at −g and beyond,
+    /// continuous value and slope at both joints, the sharp law shifted by g/2 in deep
+    /// compression, and exact tangents inside the rounding (broken and partly damaged).
+    #[test]
+    fn contact_rounding_is_c1_and_has_an_exact_tangent() {
+        let mut l = law();
+        let g = 1e-8;
+        l.contact_smoothing = g;
+        let t = |dn: f64, d: f64| l.respond_full(0.0, dn, d, 0.0, false, 1.0);
+        // broken: traction and stiffness at the joints
+        assert!(t(-1e-30, 1.0).traction[1].abs() < 1e-20);
+        assert!(t(-1e-16, 1.0).tangent[1][1].abs() < 1e-6 * l.k);
+        for dn in [-g, 0.0] {
+            let (a, b) = (
+                t(dn * (1.0 + 1e-9) - 1e-24, 1.0),
+                t(dn * (1.0 - 1e-9) + 1e-24, 1.0),
+            );
+            assert!((a.traction[1] - b.traction[1]).abs() < 1e-6 * l.k * g);
+            assert!((a.tangent[1][1] - b.tangent[1][1]).abs() < 1e-6 * l.k);
+        }
+        let deep = t(-1e-6, 1.0);
+        assert!((deep.traction[1] - l.k * (-1e-6 + 0.5 * g)).abs() < 1e-9 * l.k * 1e-6);
+        // intact: unchanged, linear through zero
+        assert!((t(-0.5 * g, 0.0).traction[1] + 0.5 * l.k * g).abs() < 1e-9 * l.k * g);
+        for &(dn, d) in &[(-0.4 * g, 1.0), (-0.7 * g, 0.5), (-3.0 * g, 0.8)] {
+            assert_tangent(&l, 1e-3 * g, dn, d, 0.0, 1.0);
+        }
+        // the initial-state inverse reproduces the traction, in and beyond the rounding, with
+        // soft and penalty stick
+        l.friction = 0.6;
+        l.elastic_slip = 1e-6;
+        for &(ts, tn, d) in &[
+            (100.0, -1e3, 1.0),
+            (-2e6, -2e7, 1.0),
+            (1e5, -3e4, 0.0),
+            (5e3, -1e9, 1.0),
+        ] {
+            let o = l.initial_opening(ts, tn, d);
+            let r = l.respond_full(o[0], o[1], d, 0.0, false, 1.0);
+            assert!(
+                (r.traction[0] - ts).abs() <= 1e-9 * ts.abs()
+                    && (r.traction[1] - tn).abs() <= 1e-9 * tn.abs(),
+                "{ts} {tn} {d}: {:?}",
+                r.traction
+            );
         }
     }
 }

@@ -18,6 +18,10 @@ use crate::linalg::{make_solver, CscRef, LinearSolver, LinearSolverError};
 use crate::model::Model;
 use crate::terms::{Ctx, History};
 
+/// Iterations over which the residual must fall by a factor 2 before a step is given up as
+/// stagnant (see the Newton loop).
+pub const STALL_WINDOW: usize = 8;
+
 /// Solver settings with their defaults resolved from the case.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Settings {
@@ -638,10 +642,25 @@ impl Simulation {
                     factor_s,
                 });
             }
-            if it >= self.settings.max_iterations {
+            // Stagnation: no factor 2 on the residual (relative to its tolerance) over the
+            // last STALL_WINDOW iterations. A point cycling between two branches (loading and
+            // unloading at the neutral threshold, a contact kink) holds the residual flat to the
+            // iteration limit; cutting the step at once saves the rest of the iterations.
+            let score = |h: &[f64; 3]| (h[0] / self.settings.tol_u).max(h[1].max(h[2]) / tol_p);
+            let stagnant = history.len() > 2 * STALL_WINDOW && {
+                let (before, recent) = history.split_at(history.len() - STALL_WINDOW);
+                let best = |hs: &[[f64; 3]]| hs.iter().map(score).fold(f64::INFINITY, f64::min);
+                best(recent) >= 0.5 * best(before)
+            };
+            if it >= self.settings.max_iterations || stagnant {
+                let why = if stagnant && it < self.settings.max_iterations {
+                    format!(" (stagnant over the last {STALL_WINDOW})")
+                } else {
+                    String::new()
+                };
                 return Err(NewtonFailure {
                     kind: FailureKind::MaxIterations,
-                    reason: format!("no convergence in {it} Newton iterations"),
+                    reason: format!("no convergence in {it} Newton iterations{why}"),
                     res_u: ru,
                     res_p: rp,
                     res_m: rm,
@@ -880,7 +899,13 @@ impl Simulation {
         let r = self.newton(&mut x, t, dt)?;
         let dmg = self.trial_damage(&x, dt);
         let newly_wet = (0..self.hist.wet.len())
-            .filter(|&e| !self.hist.wet[e] && dmg[e].iter().any(|&d| d > 0.0))
+            .filter(|&e| {
+                // fresh damage only: a pre-broken dry path (fracture.broken_paths) that the fluid
+                // reaches is not an advance of the process-zone tip
+                !self.hist.wet[e]
+                    && dmg[e].iter().any(|&d| d > 0.0)
+                    && self.hist.damage[e].iter().all(|&d| d == 0.0)
+            })
             .count();
         if newly_wet as f64 > self.settings.max_tip_advance && dt > self.settings.dt_min * 1.0001 {
             return Err(NewtonFailure {
