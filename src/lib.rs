@@ -63,6 +63,7 @@ pub mod run;
 pub mod solve;
 pub mod stability;
 pub mod stress;
+pub mod sweep;
 pub mod terms;
 pub mod verify;
 pub mod verify_poro;

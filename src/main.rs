@@ -1,4 +1,4 @@
-//! The `monofrac` command line: `run`, `verify`, `converge`.
+//! The `monofrac` command line: `run`, `verify`, `stress-test`, `converge`, `sweep`.
 // Dense index loops mirror the element algebra they implement; `!(a > b)` is kept where it
 // must also reject NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
@@ -89,6 +89,27 @@ enum Cmd {
         out: Option<PathBuf>,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+    },
+    /// Parametric study: run a case for each value (or combination) of the varied keys.
+    Sweep {
+        /// Case file (TOML).
+        case: PathBuf,
+        /// A key and its values, `--vary stress.shmax_compressive=12e6,16e6,20e6`; repeat for a
+        /// Cartesian product.
+        #[arg(long, value_name = "KEY=V1,V2,...", required = true)]
+        vary: Vec<monofrac::sweep::Vary>,
+        /// Overrides applied to every point, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Output folder (default: out/sweep/<case name>); one run folder per point inside.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Skip the runs' VTU fields and figures (the table only; no geometry panels).
+        #[arg(long)]
+        no_fields: bool,
+        /// No per-step progress of the runs.
+        #[arg(long, short)]
+        quiet: bool,
     },
 }
 
@@ -185,6 +206,22 @@ fn main() -> ExitCode {
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out/converge").join(stem(&case)));
             monofrac::converge::converge_command(&case, levels, start, refine, &out, &sets)
+        }
+        Cmd::Sweep {
+            case,
+            vary,
+            sets,
+            out,
+            no_fields,
+            quiet,
+        } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("out/sweep").join(stem(&case)));
+            let opts = monofrac::run::RunOptions {
+                quiet,
+                no_fields,
+                ..Default::default()
+            };
+            monofrac::sweep::sweep_command(&case, &vary, &sets, &out, &opts)
         }
     };
     let root = monofrac::linalg::is_root();

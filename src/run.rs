@@ -781,29 +781,47 @@ fn figures(
         line_plot(&out.join("net_pressure.png"), &b)?;
     }
     if has_regions(&sim.model) {
-        fracture_geometry_figure(&out.join("fracture_geometry.png"), sim)?;
+        fracture_geometry_outputs(out, sim)?;
     }
     Ok(())
 }
 
+/// Colours of the fracture-geometry figures: broken tensile, broken shear, damaged, the intact
+/// part of a prescribed line.
+pub const GEOMETRY_COLORS: [(&str, [u8; 3]); 4] = [
+    ("tensile", [31, 119, 180]),
+    ("shear", [214, 39, 40]),
+    ("damaged", [150, 150, 150]),
+    ("line", [210, 210, 210]),
+];
+
+/// The legend of the fracture-geometry figures.
+pub fn geometry_legend() -> Vec<(String, [u8; 3])> {
+    GEOMETRY_COLORS[..3]
+        .iter()
+        .map(|&(n, c)| {
+            let label = if n == "damaged" {
+                n.to_string()
+            } else {
+                format!("broken, {n}")
+            };
+            (label, c)
+        })
+        .collect()
+}
+
+/// One interface element of the fracture geometry: end points and state (an index into
+/// [`GEOMETRY_COLORS`]).
+pub type GeometrySegment = ([f64; 2], [f64; 2], usize);
+
 /// The fracture network of the final state (scenes with fracturable regions): broken interface
-/// elements coloured by failure mode (tensile, shear), damaged ones thin, the prescribed lines'
-/// intact part light grey; the zone's frame is the plot's extent.
-fn fracture_geometry_figure(
-    path: &Path,
-    sim: &Simulation,
-) -> Result<(), crate::output::vtu::OutputError> {
+/// elements by failure mode, damaged ones, the prescribed lines' intact part; and the bounding
+/// box of the fracturable zones.
+pub fn geometry_segments(sim: &Simulation) -> (Vec<GeometrySegment>, Option<[f64; 4]>) {
     use crate::metrics::Failure;
-    use crate::output::plot::{segment_plot, Segment};
     let m = &sim.model;
     let h = &sim.hist;
     let ifs = &m.mesh.interfaces;
-    let (tensile, shear, damaged, line) = (
-        [31, 119, 180],
-        [214, 39, 40],
-        [150, 150, 150],
-        [210, 210, 210],
-    );
     let mut segs = Vec::new();
     let mut bb = [
         f64::INFINITY,
@@ -823,24 +841,61 @@ fn fracture_geometry_figure(
                 ];
             }
         }
-        let (color, width) = match crate::metrics::failure(h, e, g.npt) {
-            Failure::Tensile => (tensile, 3),
-            Failure::Shear => (shear, 3),
-            Failure::Intact if (0..g.npt).any(|k| h.damage[e][k] > 0.0) => (damaged, 1),
-            Failure::Intact if ifs.on_line(e) => (line, 1),
+        let state = match crate::metrics::failure(h, e, g.npt) {
+            Failure::Tensile => 0,
+            Failure::Shear => 1,
+            Failure::Intact if (0..g.npt).any(|k| h.damage[e][k] > 0.0) => 2,
+            Failure::Intact if ifs.on_line(e) => 3,
             Failure::Intact => continue,
         };
-        segs.push(Segment { a, b, color, width });
+        segs.push((a, b, state));
     }
+    (segs, bb[0].is_finite().then_some(bb))
+}
+
+/// Plot segments of [`geometry_segments`]: broken ones thick, the others thin.
+pub fn plot_segments(segs: &[GeometrySegment]) -> Vec<crate::output::plot::Segment> {
+    segs.iter()
+        .map(|&(a, b, k)| crate::output::plot::Segment {
+            a,
+            b,
+            color: GEOMETRY_COLORS[k].1,
+            width: if k < 2 { 3 } else { 1 },
+        })
+        .collect()
+}
+
+/// `fracture_geometry.csv` (one row per segment: x0, y0, x1, y1, state; a comment line with the
+/// zone's bounding box) and `fracture_geometry.png` of the final state.
+fn fracture_geometry_outputs(
+    out: &Path,
+    sim: &Simulation,
+) -> Result<(), crate::output::vtu::OutputError> {
+    let (segs, bbox) = geometry_segments(sim);
+    let mut csv = String::new();
+    if let Some(b) = bbox {
+        csv += &format!(
+            "# zone bbox {:.9e} {:.9e} {:.9e} {:.9e}; t = {:.9e} s\n",
+            b[0], b[1], b[2], b[3], sim.t
+        );
+    }
+    csv += "x0_m,y0_m,x1_m,y1_m,state\n";
+    for (a, b, k) in &segs {
+        csv += &format!(
+            "{:.9e},{:.9e},{:.9e},{:.9e},{}\n",
+            a[0], a[1], b[0], b[1], GEOMETRY_COLORS[*k].0
+        );
+    }
+    crate::output::vtu::write_atomic(&out.join("fracture_geometry.csv"), csv.as_bytes())?;
     if segs.is_empty() {
         return Ok(());
     }
-    let legend = [
-        ("broken, tensile".to_string(), tensile),
-        ("broken, shear".to_string(), shear),
-        ("damaged".to_string(), damaged),
-    ];
     let title = format!("Fracture network at t = {:.4} s", sim.t);
-    let bbox = bb[0].is_finite().then_some(bb);
-    segment_plot(path, &title, &segs, bbox, &legend)
+    crate::output::plot::segment_plot(
+        &out.join("fracture_geometry.png"),
+        &title,
+        &plot_segments(&segs),
+        bbox,
+        &geometry_legend(),
+    )
 }

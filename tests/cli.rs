@@ -247,3 +247,87 @@ fn carter_leakoff_closes_the_balance_and_is_bounded() {
         per_length * l_final
     );
 }
+
+/// `monofrac sweep`: one row per point in sweep.csv with the run's status and metrics, one run
+/// folder each, the table's values those of the point's summary.json; twice the rate must give
+/// a longer fracture. A bad key stops the sweep before any run with a one-line input error; a point
+/// that cannot converge is recorded as failed and the exit code is 3.
+#[test]
+fn sweep_runs_every_point_and_tabulates_them() {
+    let d = tmp("sweep");
+    let out = d.join("s");
+    let o = monofrac(&[
+        "sweep",
+        "cases/kgd_toughness.toml",
+        "--vary",
+        "injection.rate=1e-3,2e-3",
+        "--set",
+        "mesh.file=../meshes/kgd_half_h03.msh",
+        "--set",
+        "time.end=0.5",
+        "--set",
+        "time.output_times=[0.5]",
+        "--set",
+        "verify.times=[0.5]",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+        "--no-fields",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    let head: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(head[0], "injection.rate");
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let cells = |i: usize| -> Vec<String> { lines[i].split(',').map(String::from).collect() };
+    let (a, b) = (cells(1), cells(2));
+    assert_eq!(a[col("status")], "completed");
+    assert_eq!(b[col("status")], "completed");
+    let l = |r: &[String]| r[col("half_length_m")].parse::<f64>().unwrap();
+    assert!(l(&b) > l(&a), "{csv}");
+    let s = summary(&out.join("injection.rate=2e-3"));
+    let own = s["final_metrics"]["half_length_m"].as_f64().unwrap();
+    assert!((l(&b) - own).abs() <= 1e-6 * own, "{} vs {own}", l(&b));
+    assert!(out.join("sweep.md").exists());
+
+    // a bad key: nothing runs
+    let bad = d.join("bad");
+    let o = monofrac(&[
+        "sweep",
+        "cases/kgd_toughness.toml",
+        "--vary",
+        "injection.rat=1e-3,2e-3",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, &["injection.rat"]);
+    assert!(!bad.join("sweep.csv").exists());
+
+    // a point that cannot converge (2 Newton iterations allowed, no step cuts): failed row
+    let f = d.join("fail");
+    let o = monofrac(&[
+        "sweep",
+        "cases/kgd_toughness.toml",
+        "--vary",
+        "solver.max_newton_iterations=2",
+        "--set",
+        "mesh.file=../meshes/kgd_half_h03.msh",
+        "--set",
+        "time.end=0.5",
+        "--set",
+        "time.output_times=[0.5]",
+        "--set",
+        "verify.times=[0.5]",
+        "--set",
+        "solver.max_step_cuts=0",
+        "--out",
+        f.to_str().unwrap(),
+        "-q",
+        "--no-fields",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(f.join("sweep.csv")).unwrap();
+    assert!(csv.lines().nth(1).unwrap().contains("failed"), "{csv}");
+}

@@ -1,0 +1,411 @@
+//! `monofrac sweep CASE --vary KEY=v1,v2,...`: a parametric study.
+//!
+//! Every `--vary` names a case key (dotted path, as `--set`) and its values; with several, the
+//! sweep runs their Cartesian product. Each point runs the case with the base `--set` overrides
+//! and its values into `OUT/<key>=<value>[,<key>=<value>...]/` (a full run folder: history,
+//! summary, fields, figures). All points are loaded and validated before the first run, so a
+//! bad key or value stops the sweep at once; a point that fails to converge is recorded with
+//! what it reached and the sweep goes on. Output: `sweep.csv` and `sweep.md` (one row per
+//! point: status, time reached, steps, Newton iterations, wall time, and the final metrics of
+//! DESIGN.md §6), `fracture_geometries.png` (one panel per point, same frame, coloured by
+//! failure mode) for scenes with fracturable regions, and `sweep.png` (lengths against the
+//! value) when one numeric key is varied. Exit code 3 when a point failed.
+
+use std::path::{Path, PathBuf};
+
+use crate::case::Case;
+use crate::output::plot::{line_plot, segment_grid, PlotSpec, Series, SeriesStyle};
+use crate::run::{geometry_legend, plot_segments, run_case, GeometrySegment, RunOptions};
+
+/// One `--vary KEY=v1,v2,...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    pub key: String,
+    pub values: Vec<String>,
+}
+
+impl std::str::FromStr for Vary {
+    type Err = String;
+    /// `KEY=v1,v2,...`; commas inside brackets belong to a value (`time.output_times=[1,2],[3]`).
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (key, vals) = s
+            .split_once('=')
+            .ok_or_else(|| format!("--vary {s}: expected KEY=v1,v2,..."))?;
+        let key = key.trim();
+        if key.is_empty() {
+            return Err(format!("--vary {s}: empty key"));
+        }
+        let mut values = Vec::new();
+        let (mut depth, mut cur) = (0i32, String::new());
+        for c in vals.chars() {
+            match c {
+                '[' | '{' => depth += 1,
+                ']' | '}' => depth -= 1,
+                _ => {}
+            }
+            if c == ',' && depth == 0 {
+                values.push(std::mem::take(&mut cur));
+            } else {
+                cur.push(c);
+            }
+        }
+        values.push(cur);
+        let values: Vec<String> = values.into_iter().map(|v| v.trim().to_string()).collect();
+        if values.iter().any(|v| v.is_empty()) {
+            return Err(format!("--vary {s}: empty value"));
+        }
+        Ok(Vary {
+            key: key.to_string(),
+            values,
+        })
+    }
+}
+
+/// The points of the study: the Cartesian product of the varied values, as `(key, value)`
+/// lists in the order the keys were given (the last key varies fastest).
+pub fn points(vary: &[Vary]) -> Vec<Vec<(String, String)>> {
+    let mut pts: Vec<Vec<(String, String)>> = vec![Vec::new()];
+    for v in vary {
+        pts = pts
+            .into_iter()
+            .flat_map(|p| {
+                v.values.iter().map(move |x| {
+                    let mut q = p.clone();
+                    q.push((v.key.clone(), x.clone()));
+                    q
+                })
+            })
+            .collect();
+    }
+    pts
+}
+
+/// Folder name of a point: `key=value` joined by commas, characters a file system or a shell
+/// would trip on replaced by `_`.
+pub fn point_dir(point: &[(String, String)]) -> String {
+    point
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect::<Vec<_>>()
+        .join(",")
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "._=,+-".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Columns of `sweep.csv` after the varied keys: (header, path in summary.json).
+const COLUMNS: [(&str, &str); 16] = [
+    ("status", "status"),
+    ("time_reached_s", "time_reached_s"),
+    ("steps", "steps"),
+    ("newton_iterations", "newton_iterations"),
+    ("rejected_steps", "rejected_steps"),
+    ("wall_time_s", "wall_time_s"),
+    ("half_length_m", "final_metrics.half_length_m"),
+    ("max_aperture_m", "final_metrics.max_aperture_m"),
+    ("net_pressure_pa", "final_metrics.net_pressure_pa"),
+    ("network_length_m", "network_length_m"),
+    ("branch_count", "branch_count"),
+    ("tensile_failures", "tensile_failures"),
+    ("shear_failures", "shear_failures"),
+    ("final_angle_to_shmax_deg", "final_angle_to_shmax_deg"),
+    ("tortuosity", "tortuosity"),
+    ("mass_balance_error", "mass_balance_error"),
+];
+
+/// One point's row: the values of [`COLUMNS`] read from its `summary.json` (empty where the
+/// run wrote none, e.g. it failed before its first step).
+fn row(dir: &Path) -> Vec<String> {
+    let v: Option<serde_json::Value> = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str(&s).ok());
+    COLUMNS
+        .iter()
+        .map(|(_, path)| {
+            let x = v
+                .as_ref()
+                .and_then(|v| path.split('.').try_fold(v, |v, k| v.get(k)));
+            match x {
+                Some(serde_json::Value::String(s)) => s.clone(),
+                Some(serde_json::Value::Number(n)) => match n.as_f64() {
+                    Some(f) if n.is_f64() => format!("{f:.6e}"),
+                    _ => n.to_string(),
+                },
+                Some(o) => o.to_string(),
+                None => String::new(),
+            }
+        })
+        .collect()
+}
+
+/// Reads `fracture_geometry.csv` of a run: segments and the zone's bounding box.
+pub fn read_geometry(path: &Path) -> Option<(Vec<GeometrySegment>, Option<[f64; 4]>)> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut bbox = None;
+    let mut segs = Vec::new();
+    for line in text.lines() {
+        if let Some(rest) = line.strip_prefix("# zone bbox ") {
+            let v: Vec<f64> = rest
+                .split([' ', ';'])
+                .take(4)
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            if v.len() == 4 {
+                bbox = Some([v[0], v[1], v[2], v[3]]);
+            }
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 5 || f[0] == "x0_m" {
+            continue;
+        }
+        let n: Vec<f64> = f[..4].iter().filter_map(|x| x.parse().ok()).collect();
+        let k = crate::run::GEOMETRY_COLORS
+            .iter()
+            .position(|(name, _)| *name == f[4])?;
+        if n.len() == 4 {
+            segs.push(([n[0], n[1]], [n[2], n[3]], k));
+        }
+    }
+    Some((segs, bbox))
+}
+
+/// `monofrac sweep`.
+pub fn sweep_command(
+    case: &Path,
+    vary: &[Vary],
+    sets: &[String],
+    out: &Path,
+    opts: &RunOptions,
+) -> Result<(), (i32, String)> {
+    if vary.is_empty() {
+        return Err((2, "sweep: give at least one --vary KEY=v1,v2,...".into()));
+    }
+    let pts = points(vary);
+    // validate every point before running any
+    let point_sets = |p: &[(String, String)]| -> Vec<String> {
+        let mut s = sets.to_vec();
+        s.extend(p.iter().map(|(k, v)| format!("{k}={v}")));
+        s
+    };
+    for p in &pts {
+        Case::load(case, &point_sets(p)).map_err(|e| (2, e.to_string()))?;
+    }
+    let io = |e: std::io::Error| (4, format!("{}: {e}", out.display()));
+    std::fs::create_dir_all(out).map_err(io)?;
+    let keys: Vec<&str> = vary.iter().map(|v| v.key.as_str()).collect();
+    let mut header: Vec<String> = keys.iter().map(|k| k.to_string()).collect();
+    header.extend(COLUMNS.iter().map(|(h, _)| h.to_string()));
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    let mut failed = Vec::new();
+    let wall = std::time::Instant::now();
+    for (i, p) in pts.iter().enumerate() {
+        let name = point_dir(p);
+        let dir = out.join(&name);
+        println!(
+            "sweep [{}/{}] {name} (elapsed {:.0} s)",
+            i + 1,
+            pts.len(),
+            wall.elapsed().as_secs_f64()
+        );
+        // a stale summary from an earlier sweep must not stand in for this run's
+        let _ = std::fs::remove_file(dir.join("summary.json"));
+        let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
+        match run_case(case, &point_sets(p), &dir, opts) {
+            Ok(_) => {}
+            Err(e) => {
+                println!("sweep [{}/{}] {name}: {e}", i + 1, pts.len());
+                failed.push(name.clone());
+            }
+        }
+        let mut r: Vec<String> = p.iter().map(|(_, v)| v.clone()).collect();
+        r.extend(row(&dir));
+        rows.push(r);
+        dirs.push(dir);
+        // the table so far, so an interrupted sweep keeps what it computed
+        write_tables(out, &header, &rows).map_err(io)?;
+    }
+    let md = write_tables(out, &header, &rows).map_err(io)?;
+    println!("{md}");
+    figures(out, vary, &pts, &dirs, &rows).map_err(|e| (4, e))?;
+    println!("written: {}", out.join("sweep.csv").display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err((
+            3,
+            format!(
+                "sweep: {} of {} points did not reach time.end ({}); their rows in {} show how far they got",
+                failed.len(),
+                pts.len(),
+                failed.join("; "),
+                out.join("sweep.csv").display()
+            ),
+        ))
+    }
+}
+
+/// Writes `sweep.csv` and `sweep.md`; returns the Markdown table.
+fn write_tables(out: &Path, header: &[String], rows: &[Vec<String>]) -> std::io::Result<String> {
+    let mut csv = header.join(",") + "\n";
+    for r in rows {
+        csv += &(r
+            .iter()
+            .map(|c| {
+                if c.contains(',') {
+                    format!("\"{c}\"")
+                } else {
+                    c.clone()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(",")
+            + "\n");
+    }
+    std::fs::write(out.join("sweep.csv"), csv)?;
+    let mut md = format!("| {} |\n", header.join(" | "));
+    md += &format!("|{}\n", "---|".repeat(header.len()));
+    let nk = header.len() - COLUMNS.len();
+    for r in rows {
+        let cells: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, c)| match c.parse::<f64>() {
+                Ok(f) if i >= nk && c.contains('e') => {
+                    if f != 0.0 && !(1e-2..1e4).contains(&f.abs()) {
+                        format!("{f:.4e}")
+                    } else {
+                        format!("{f:.4}")
+                    }
+                }
+                _ => c.clone(),
+            })
+            .collect();
+        md += &format!("| {} |\n", cells.join(" | "));
+    }
+    std::fs::write(out.join("sweep.md"), &md)?;
+    Ok(md)
+}
+
+fn figures(
+    out: &Path,
+    vary: &[Vary],
+    pts: &[Vec<(String, String)>],
+    dirs: &[PathBuf],
+    rows: &[Vec<String>],
+) -> Result<(), String> {
+    // fracture geometries side by side, one frame for all
+    let mut panels = Vec::new();
+    let mut bbox: Option<[f64; 4]> = None;
+    for (p, d) in pts.iter().zip(dirs) {
+        if let Some((segs, bb)) = read_geometry(&d.join("fracture_geometry.csv")) {
+            if let Some(b) = bb {
+                bbox = Some(match bbox {
+                    None => b,
+                    Some(a) => [
+                        a[0].min(b[0]),
+                        a[1].min(b[1]),
+                        a[2].max(b[2]),
+                        a[3].max(b[3]),
+                    ],
+                });
+            }
+            let label = p
+                .iter()
+                .map(|(k, v)| format!("{}={v}", k.rsplit('.').next().unwrap_or(k)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            panels.push((label, plot_segments(&segs)));
+        }
+    }
+    if !panels.is_empty() {
+        let ncols = if panels.len() == 4 { 2 } else { 3 };
+        segment_grid(
+            &out.join("fracture_geometries.png"),
+            &panels,
+            ncols,
+            bbox,
+            &geometry_legend(),
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    // lengths against the value of a single numeric key
+    if vary.len() == 1 {
+        let xs: Option<Vec<f64>> = vary[0].values.iter().map(|v| v.parse().ok()).collect();
+        let nk = 1;
+        let col = |name: &str| COLUMNS.iter().position(|(h, _)| *h == name).map(|i| i + nk);
+        if let (Some(xs), Some(ih), Some(inet)) =
+            (xs, col("half_length_m"), col("network_length_m"))
+        {
+            let series = |i: usize| -> Vec<(f64, f64)> {
+                xs.iter()
+                    .zip(rows)
+                    .filter_map(|(&x, r)| r[i].parse::<f64>().ok().map(|y| (x, y)))
+                    .collect()
+            };
+            let mut spec = PlotSpec::new(
+                format!("Sweep over {}", vary[0].key),
+                &vary[0].key,
+                "length (m)",
+            );
+            spec.series.push(Series::new(
+                "half-length",
+                series(ih),
+                SeriesStyle::LineMarkers,
+            ));
+            let net = series(inet);
+            if net.iter().any(|&(_, y)| y > 0.0) {
+                spec.series
+                    .push(Series::new("network length", net, SeriesStyle::LineMarkers));
+            }
+            if spec.series.iter().any(|s| s.points.len() >= 2) {
+                line_plot(&out.join("sweep.png"), &spec).map_err(|e| e.to_string())?;
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_splits_values_outside_brackets_only() {
+        let v: Vary = "stress.shmax_compressive=12e6, 16e6,20e6".parse().unwrap();
+        assert_eq!(v.key, "stress.shmax_compressive");
+        assert_eq!(v.values, ["12e6", "16e6", "20e6"]);
+        let v: Vary = "time.output_times=[1.0,2.0],[3.0]".parse().unwrap();
+        assert_eq!(v.values, ["[1.0,2.0]", "[3.0]"]);
+        assert!("novalue".parse::<Vary>().is_err());
+        assert!("a.b=1,,2".parse::<Vary>().is_err());
+        assert!("=1".parse::<Vary>().is_err());
+    }
+
+    #[test]
+    fn points_are_the_cartesian_product_last_key_fastest() {
+        let v = [
+            Vary {
+                key: "a".into(),
+                values: vec!["1".into(), "2".into()],
+            },
+            Vary {
+                key: "b".into(),
+                values: vec!["x".into(), "y".into(), "z".into()],
+            },
+        ];
+        let p = points(&v);
+        assert_eq!(p.len(), 6);
+        assert_eq!(point_dir(&p[0]), "a=1,b=x");
+        assert_eq!(point_dir(&p[5]), "a=2,b=z");
+        let q = vec![("mesh.fracture_paths".to_string(), "[\"c a\"]".to_string())];
+        assert_eq!(point_dir(&q), "mesh.fracture_paths=__c_a__");
+    }
+}
