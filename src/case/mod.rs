@@ -308,7 +308,8 @@ pub struct Cohesive {
     /// just against the run's time scale (docs/stability.md measures its effect).
     pub viscosity: Option<f64>,
     /// Friction angle φ (degrees) of damaged interfaces in contact, default 0 (frictionless):
-    /// the damaged fraction carries a Coulomb shear traction up to c_r + tan φ · σ_n.
+    /// the damaged fraction carries a Coulomb shear traction up to c_r + tan φ · σ_n. It also
+    /// makes the shear onset in compression Mohr–Coulomb: τ_max + tan φ · σ_n.
     pub friction_angle_deg: Option<f64>,
     /// Residual cohesion c_r (Pa) of damaged interfaces in contact, default 0.
     pub residual_cohesion: Option<f64>,

@@ -10,7 +10,9 @@
 //! - effective separation `δ_m = sqrt(<δ_n>² + δ_s²)`, mode mix `r_n = <δ_n>/δ_m`,
 //!   `r_s = |δ_s|/δ_m`;
 //! - onset (quadratic stress criterion `(T_n/σ_t)² + (T_s/τ_max)² = 1` on the elastic branch):
-//!   `δ_0m = (r_n²/δ_n0² + r_s²/δ_s0²)^(−1/2)`, `δ_n0 = σ_t/k`, `δ_s0 = τ_max/k`;
+//!   `δ_0m = (r_n²/δ_n0² + r_s²/δ_s0²)^(−1/2)`, `δ_n0 = σ_t/k`, `δ_s0 = τ_max/k`; with a
+//!   friction angle, in compression `δ_s0 = (τ_max + μ k (−δ_n))/k` (Mohr–Coulomb onset: the
+//!   shear strength is a cohesion, raised by the friction of the closed faces);
 //! - propagation (power law `(G_I/G_Ic)^m + (G_II/G_IIc)^m = 1`, with the mode split of the
 //!   linear-softening energy `G_I = r_n² G`, `G_II = r_s² G`):
 //!   `G_c(mix) = [(r_n²/G_Ic)^m + (r_s²/G_IIc)^m]^(−1/m)`, `δ_fm = 2 G_c / (k δ_0m)`;
@@ -120,7 +122,13 @@ impl CohesiveLaw {
         let rn2 = dnp * dnp / dm2;
         let rs2 = ds * ds / dm2;
         let dn0 = self.sigma_t / self.k;
-        let ds0 = self.tau_max / self.k;
+        // Shear onset: τ_max, raised in compression by the friction of the closed faces
+        // (Mohr–Coulomb, τ_max + tan φ σ_n) when a friction angle is set.
+        let ds0 = if self.friction > 0.0 && dn.re() < 0.0 {
+            T::from(self.tau_max / self.k) - dn * self.friction
+        } else {
+            T::from(self.tau_max / self.k)
+        };
         let d0m = (rn2 / (dn0 * dn0) + rs2 / (ds0 * ds0)).sqrt().recip();
         let pw = |x: T, g: f64| {
             if x.re() > 0.0 {
@@ -574,5 +582,26 @@ mod tests {
                 r.traction
             );
         }
+    }
+
+    /// With friction the shear onset in compression is Mohr–Coulomb, τ_max + μ σ_n: no damage
+    /// just below it, damage just above, none of it without compression beyond τ_max; the
+    /// softening tangent (which now depends on δ_n through the onset) is exact.
+    #[test]
+    fn shear_onset_in_compression_is_mohr_coulomb_with_friction() {
+        let mut l = law();
+        l.friction = 0.6;
+        let dn = -1e-5; // σ_n = 10 MPa
+        let onset = (l.tau_max + 0.6 * 1e7) / l.k;
+        assert_eq!(l.respond(0.999 * onset, dn, 0.0).damage, 0.0);
+        assert!(l.respond(1.001 * onset, dn, 0.0).damage > 0.0);
+        // in tension or without friction: τ_max
+        let plain = l.tau_max / l.k;
+        assert!(l.respond(1.001 * plain, 1e-12, 0.0).damage > 0.0);
+        l.friction = 0.0;
+        assert!(l.respond(1.001 * plain, dn, 0.0).damage > 0.0);
+        l.friction = 0.6;
+        assert_tangent(&l, 1.5 * onset, dn, 0.0, 0.0, f64::INFINITY);
+        assert_tangent(&l, 3.0 * onset, 0.7 * dn, 0.1, 0.0, f64::INFINITY);
     }
 }
