@@ -408,4 +408,25 @@ mod tests {
         let q = vec![("mesh.fracture_paths".to_string(), "[\"c a\"]".to_string())];
         assert_eq!(point_dir(&q), "mesh.fracture_paths=__c_a__");
     }
+
+    #[test]
+    fn geometry_csv_reads_back_segments_states_and_frame() {
+        let d = std::env::temp_dir().join(format!("monofrac-geom-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("fracture_geometry.csv");
+        std::fs::write(
+            &p,
+            "# zone bbox 0.0e0 -1.0e0 1.0e1 1.0e0; t = 5.0e0 s\nx0_m,y0_m,x1_m,y1_m,state\n\
+             0.0e0,0.0e0,1.5e-1,0.0e0,tensile\n1.5e-1,0.0e0,3.0e-1,1.0e-2,shear\n\
+             3.0e-1,1.0e-2,4.5e-1,1.0e-2,damaged\n",
+        )
+        .unwrap();
+        let (segs, bb) = read_geometry(&p).unwrap();
+        assert_eq!(bb, Some([0.0, -1.0, 10.0, 1.0]));
+        assert_eq!(segs.len(), 3);
+        assert_eq!(segs[1], ([0.15, 0.0], [0.3, 0.01], 1));
+        assert_eq!(segs[2].2, 2);
+        assert!(read_geometry(&d.join("missing.csv")).is_none());
+        let _ = std::fs::remove_dir_all(&d);
+    }
 }

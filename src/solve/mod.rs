@@ -900,8 +900,9 @@ impl Simulation {
         let dmg = self.trial_damage(&x, dt);
         let newly_wet = (0..self.hist.wet.len())
             .filter(|&e| {
-                // fresh damage only: a pre-broken dry path (fracture.broken_paths) that the fluid
-                // reaches is not an advance of the process-zone tip
+                // fresh damage only: an element damaged before this step but dry (a pre-broken
+                // path of fracture.broken_paths, damage away from the fluid) is not an advance
+                // of the process-zone tip
                 !self.hist.wet[e]
                     && dmg[e].iter().any(|&d| d > 0.0)
                     && self.hist.damage[e].iter().all(|&d| d == 0.0)
