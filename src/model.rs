@@ -89,6 +89,9 @@ pub struct Model {
     pub geo: Arc<InterfaceGeometry>,
     pub terms: Vec<Box<dyn Term>>,
     pub law: Option<CohesiveLaw>,
+    /// Strength factor of each interface element (`cohesive.weibull_modulus`); empty:
+    /// homogeneous ([`Model::strength_of`]).
+    pub strength: Arc<Vec<f64>>,
     pub storage: Option<FractureStorage>,
     pub leakoff: Option<CarterLeakoff>,
     pub injection: Option<Injection>,
@@ -125,7 +128,31 @@ pub struct Model {
     pub warnings: Vec<String>,
 }
 
+/// Mean-1 Weibull factors of modulus `m`, one per element, from a hash of (seed, index): the
+/// field does not depend on the order anything is evaluated in. SplitMix64 (Steele, Lea &
+/// Flood 2014) written here: one hash does not justify a random-number crate.
+pub fn weibull_factors(n: usize, m: f64, seed: u64) -> Vec<f64> {
+    let scale = 1.0 / crate::analytic::special::gamma(1.0 + 1.0 / m);
+    (0..n as u64)
+        .map(|i| {
+            let mut z = seed
+                .wrapping_mul(0xD1B5_4A32_D192_ED03)
+                .wrapping_add(i.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            let u = ((z >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+            scale * (-u.ln()).powf(1.0 / m)
+        })
+        .collect()
+}
+
 impl Model {
+    /// Strength factor of interface element `e` (1 for a homogeneous interface).
+    pub fn strength_of(&self, e: usize) -> f64 {
+        self.strength.get(e).copied().unwrap_or(1.0)
+    }
+
     /// Cohesive process-zone length l_cz over the interface element size h_f (∞ without
     /// interfaces): below ~2 the softening is unresolved (a warning at build, a hint when a step
     /// fails).
@@ -505,6 +532,10 @@ impl Model {
                 }
             }
         }
+        let strength: Arc<Vec<f64>> = Arc::new(match (law, case.cohesive.weibull_modulus) {
+            (Some(_), Some(m)) => weibull_factors(ne, m, case.cohesive.random_seed.unwrap_or(1)),
+            _ => Vec::new(),
+        });
         let k_law = law.map_or(1.0, |l| l.k);
         let mut closure_max: f64 = 0.0;
         for e in 0..ne {
@@ -517,6 +548,7 @@ impl Model {
                 // p0 = −tn where it acts (notch, perforation): zero normal effective traction.
                 let tn_eff = tn * (1.0 - omega0[e]);
                 g.delta_init[q] = law.map_or([ts / k_law, tn_eff / k_law], |l| {
+                    let l = strength.get(e).map_or(l, |&f| l.with_strength(f));
                     l.initial_opening(ts, tn_eff, hist0.damage[e][q])
                 });
                 // the front-jump estimate concerns the path the fracture follows: the lines
@@ -693,6 +725,7 @@ impl Model {
             terms.push(Box::new(Cohesive {
                 geo: geo.clone(),
                 law: l,
+                strength: strength.clone(),
             }));
         }
         let mut storage = None;
@@ -822,6 +855,7 @@ impl Model {
             geo,
             terms,
             law,
+            strength,
             storage,
             leakoff,
             injection,
@@ -952,4 +986,36 @@ pub fn network_distances(
         }
     }
     (dist, prev)
+}
+
+#[cfg(test)]
+mod strength_tests {
+    use super::weibull_factors;
+    use crate::analytic::special::gamma;
+
+    /// Mean 1 and the Weibull coefficient of variation sqrt(Γ(1+2/m)/Γ(1+1/m)² − 1), to 5
+    /// standard errors of 20 000 samples; reproducible from the seed, different across seeds,
+    /// positive.
+    #[test]
+    fn weibull_factors_have_mean_one_and_the_weibull_spread() {
+        let n = 20_000;
+        for m in [3.0, 10.0] {
+            let f = weibull_factors(n, m, 1);
+            let mean = f.iter().sum::<f64>() / n as f64;
+            let var = f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            let g1 = gamma(1.0 + 1.0 / m);
+            let cv = (gamma(1.0 + 2.0 / m) / (g1 * g1) - 1.0).sqrt();
+            let se = cv / (n as f64).sqrt();
+            assert!((mean - 1.0).abs() < 5.0 * se, "m = {m}: mean {mean}");
+            // the standard error of a sample CV is about cv/sqrt(2n) for a near-normal spread
+            assert!(
+                (var.sqrt() - cv).abs() < 5.0 * cv / (2.0 * n as f64).sqrt() + 0.01 * cv,
+                "m = {m}: cv {} against {cv}",
+                var.sqrt()
+            );
+            assert!(f.iter().all(|&x| x > 0.0));
+        }
+        assert_eq!(weibull_factors(50, 3.0, 9), weibull_factors(50, 3.0, 9));
+        assert_ne!(weibull_factors(50, 3.0, 9), weibull_factors(50, 3.0, 10));
+    }
 }

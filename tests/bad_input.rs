@@ -392,6 +392,26 @@ fn cases() -> Vec<Bad> {
             &["case.toml", "cohesive.tensile_strength"],
         ),
         Bad::case(
+            "Weibull modulus below 1",
+            |c| {
+                c.replace(
+                    "tensile_strength = 1e6",
+                    "tensile_strength = 1e6\nweibull_modulus = 0.5",
+                )
+            },
+            &["case.toml", "cohesive.weibull_modulus"],
+        ),
+        Bad::case(
+            "negative elastic slip",
+            |c| {
+                c.replace(
+                    "tensile_strength = 1e6",
+                    "tensile_strength = 1e6\nelastic_slip = -1e-4",
+                )
+            },
+            &["case.toml", "cohesive.elastic_slip"],
+        ),
+        Bad::case(
             "element order 3",
             |c| c.replace("element_order = 2", "element_order = 3"),
             &["case.toml", "mesh.element_order"],
@@ -499,6 +519,7 @@ fn every_malformed_input_gets_a_one_line_error() {
     let _ = std::fs::remove_dir_all(&base);
     let all = cases();
     assert!(all.len() >= 30, "{} malformed inputs", all.len());
+    println!("{} malformed inputs", all.len());
     let mut failures = Vec::new();
     for (i, b) in all.iter().enumerate() {
         let d = base.join(format!("{i:02}"));

@@ -70,7 +70,6 @@ uy = 0
 fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
     let mut x = m.x0.clone();
     let law = m.law.unwrap();
-    let (d0, df) = law.mode_i_openings();
     let geo = &m.geo;
     let ne = geo.elems.len();
     let mut hist = m.hist0.clone();
@@ -81,8 +80,13 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
             .wrapping_add(1442695040888963407);
         ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
     };
+    let mut d0_min = f64::INFINITY;
     for (e, g) in geo.elems.iter().enumerate() {
         let f = e as f64 / ne as f64;
+        // openings of this element's law (a heterogeneous strength scales them), so every
+        // point keeps its designed distance from the kinks
+        let (d0, df) = law.with_strength(m.strength_of(e)).mode_i_openings();
+        d0_min = d0_min.min(d0);
         for k in 0..g.npt {
             // thirds: compression → elastic → softening → broken
             let a = if f < 0.3 {
@@ -135,7 +139,7 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
     // bulk noise
     for v in 0..base {
         if x[v] == 0.0 {
-            x[v] = 1e-3 * d0 * rnd();
+            x[v] = 1e-3 * d0_min * rnd();
         }
     }
     // matrix pore pressure (scenes with matrix flow)
@@ -252,6 +256,21 @@ fn frictional_cohesive_term_matches_finite_differences() {
             "cohesive.friction_angle_deg=30",
             "cohesive.residual_cohesion=2e5",
             "cohesive.elastic_slip=0",
+        ],
+    );
+}
+
+/// A heterogeneous interface (Weibull strength factors of modulus 3, one per element, down
+/// to 0.06 here): each element's law is the mean law scaled by its factor, and the state
+/// is scaled with it, so every point keeps its designed distance from the kinks.
+#[test]
+fn heterogeneous_cohesive_term_matches_finite_differences() {
+    check_with(
+        2,
+        &[
+            "mesh.refine=2",
+            "cohesive.weibull_modulus=3",
+            "cohesive.random_seed=7",
         ],
     );
 }

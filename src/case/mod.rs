@@ -295,6 +295,13 @@ pub struct Cohesive {
     pub fracture_energy_shear: Option<f64>,
     /// Exponent m of the power law (G_I/G_Ic)^m + (G_II/G_IIc)^m = 1.
     pub mixed_mode_exponent: Option<f64>,
+    /// Weibull modulus of a heterogeneous strength: every interface element's σ_t and τ_max
+    /// are scaled by its own factor f, Weibull distributed with this modulus and mean 1, and
+    /// its fracture energies by f² (the law keeps its shape). Unset: homogeneous.
+    pub weibull_modulus: Option<f64>,
+    /// Seed of the strength factors (`weibull_modulus`), default 1: the same seed and mesh give
+    /// the same field.
+    pub random_seed: Option<u64>,
     /// Penalty stiffness k_coh (Pa/m) of intact interfaces and of contact. Default:
     /// `stiffness_factor · E' / h_f` with h_f the median interface element length.
     pub stiffness: Option<f64>,
@@ -757,6 +764,9 @@ impl Case {
         }
         if let Some(v) = co.elastic_slip {
             c.nonneg("cohesive.elastic_slip", v);
+        }
+        if let Some(v) = co.weibull_modulus {
+            c.range("cohesive.weibull_modulus", v, 1.0, 100.0, true);
         }
         if let Some(v) = co.contact_smoothing {
             c.nonneg("cohesive.contact_smoothing", v);

@@ -102,6 +102,21 @@ impl CohesiveLaw {
         std::f64::consts::PI / 8.0 * e_prime * self.g_ic / (self.sigma_t * self.sigma_t)
     }
 
+    /// The law of a point of a heterogeneous interface: strengths σ_t and τ_max scaled by
+    /// `f`, fracture energies by `f²` (toughness K_Ic ∝ f). The law keeps its shape, scaled
+    /// by f in traction and opening: δ_f/δ_0 and the process-zone length (π/8) E' G_c/σ_t²
+    /// are those of the mean law, so no element is less resolved than the mean one, and a weak
+    /// element is not left with a softening branch 1/f² times longer than its onset.
+    pub fn with_strength(self, f: f64) -> Self {
+        CohesiveLaw {
+            sigma_t: self.sigma_t * f,
+            tau_max: self.tau_max * f,
+            g_ic: self.g_ic * f * f,
+            g_iic: self.g_iic * f * f,
+            ..self
+        }
+    }
+
     /// Opening at which mode-I damage starts and the opening at full failure (pure mode I).
     pub fn mode_i_openings(&self) -> (f64, f64) {
         let d0 = self.sigma_t / self.k;

@@ -597,7 +597,9 @@ impl Simulation {
                         for k in 0..geo.elems[e].npt {
                             let j = geo.jump(e, k, x);
                             let d0 = self.hist.damage[e][k];
-                            let r = law.respond(j[0], j[1], d0);
+                            let r = law
+                                .with_strength(self.model.strength_of(e))
+                                .respond(j[0], j[1], d0);
                             let f = (j[1] >= 0.0, r.damage > d0, r.damage >= 1.0);
                             flags.push((e, k, f, j, r.damage));
                         }
@@ -843,7 +845,9 @@ impl Simulation {
             for k in 0..geo.elems[e].npt {
                 let j = geo.jump(e, k, x);
                 let d0 = self.hist.damage[e][k];
-                let r = law.respond(j[0], j[1], d0);
+                let r = law
+                    .with_strength(self.model.strength_of(e))
+                    .respond(j[0], j[1], d0);
                 out.push(if r.damage >= 1.0 {
                     2
                 } else if r.damage > d0 {
@@ -869,6 +873,7 @@ impl Simulation {
                 for (k, dk) in d.iter_mut().enumerate().take(geo.elems[e].npt) {
                     let j = geo.jump(e, k, x);
                     *dk = law
+                        .with_strength(self.model.strength_of(e))
                         .respond_full(j[0], j[1], self.hist.damage[e][k], 0.0, false, dt)
                         .damage;
                 }
@@ -978,7 +983,9 @@ impl Simulation {
                 for k in 0..geo.elems[e].npt {
                     let j = geo.jump(e, k, &x);
                     let (d0, sp) = (self.hist.damage[e][k], self.hist.slip_p[e][k]);
-                    let r = law.respond_full(j[0], j[1], d0, sp, false, dt);
+                    let r = law
+                        .with_strength(self.model.strength_of(e))
+                        .respond_full(j[0], j[1], d0, sp, false, dt);
                     self.hist.damage[e][k] = r.damage;
                     self.hist.slip_p[e][k] = r.plastic_slip;
                     if r.ratio >= 1.0 && self.hist.ratio[e][k] < 1.0 {
@@ -1189,7 +1196,10 @@ fn update_cover(model: &Model, cover: &mut [[f64; 2]], damage: &[[f64; 3]], x: &
             .iter()
             .map(|&(_, k)| {
                 let j = geo.jump(e, k, x);
-                law.respond(j[0], j[1], damage[e][k]).damage > 0.0
+                law.with_strength(model.strength_of(e))
+                    .respond(j[0], j[1], damage[e][k])
+                    .damage
+                    > 0.0
             })
             .collect();
         let (Some(i0), Some(i1)) = (wet.iter().position(|&w| w), wet.iter().rposition(|&w| w))
@@ -1199,7 +1209,10 @@ fn update_cover(model: &Model, cover: &mut [[f64; 2]], damage: &[[f64; 3]], x: &
         };
         let onset = |xi: f64| {
             let j = geo.jump_at(e, order, xi, x);
-            law.respond(j[0], j[1], 0.0).damage > 0.0
+            law.with_strength(model.strength_of(e))
+                .respond(j[0], j[1], 0.0)
+                .damage
+                > 0.0
         };
         // bisection between a dry and a wet coordinate
         let front = |mut dry: f64, mut wet: f64| {

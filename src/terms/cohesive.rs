@@ -14,6 +14,8 @@ use crate::constitutive::cohesive::CohesiveLaw;
 pub struct Cohesive {
     pub geo: Arc<InterfaceGeometry>,
     pub law: CohesiveLaw,
+    /// Strength factor of each element (empty: homogeneous).
+    pub strength: Arc<Vec<f64>>,
 }
 
 impl Term for Cohesive {
@@ -37,9 +39,13 @@ impl Term for Cohesive {
         let g = &self.geo.elems[e];
         let npt = g.npt;
         let m = 4 * npt;
+        let law = self
+            .strength
+            .get(e)
+            .map_or(self.law, |&f| self.law.with_strength(f));
         for q in 0..npt {
             let d = self.geo.jump(e, q, ctx.x);
-            let resp = self.law.respond_full(
+            let resp = law.respond_full(
                 d[0],
                 d[1],
                 ctx.hist.damage[e][q],
