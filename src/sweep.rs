@@ -205,6 +205,7 @@ pub fn sweep_command(
     let mut rows: Vec<Vec<String>> = Vec::new();
     let mut dirs: Vec<PathBuf> = Vec::new();
     let mut failed = Vec::new();
+    let mut md = String::new();
     let wall = std::time::Instant::now();
     for (i, p) in pts.iter().enumerate() {
         let name = point_dir(p);
@@ -230,9 +231,8 @@ pub fn sweep_command(
         rows.push(r);
         dirs.push(dir);
         // the table so far, so an interrupted sweep keeps what it computed
-        write_tables(out, &header, &rows).map_err(io)?;
+        md = write_tables(out, &header, &rows).map_err(io)?;
     }
-    let md = write_tables(out, &header, &rows).map_err(io)?;
     println!("{md}");
     figures(out, vary, &pts, &dirs, &rows).map_err(|e| (4, e))?;
     println!("written: {}", out.join("sweep.csv").display());

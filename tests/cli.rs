@@ -256,24 +256,24 @@ fn carter_leakoff_closes_the_balance_and_is_bounded() {
 fn sweep_runs_every_point_and_tabulates_them() {
     let d = tmp("sweep");
     let out = d.join("s");
-    let o = monofrac(&[
-        "sweep",
-        "cases/kgd_toughness.toml",
-        "--vary",
-        "injection.rate=1e-3,2e-3",
-        "--set",
-        "mesh.file=../meshes/kgd_half_h03.msh",
-        "--set",
-        "time.end=0.5",
-        "--set",
-        "time.output_times=[0.5]",
-        "--set",
-        "verify.times=[0.5]",
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-        "--no-fields",
-    ]);
+    // the shipped toughness case on the coarse line mesh to t = 0.5 s, tables only
+    let sweep = |vary: &str, extra: &[&str], out: &Path| {
+        let mut args = vec!["sweep", "cases/kgd_toughness.toml", "--vary", vary];
+        for s in [
+            "mesh.file=../meshes/kgd_half_h03.msh",
+            "time.end=0.5",
+            "time.output_times=[0.5]",
+            "verify.times=[0.5]",
+        ]
+        .iter()
+        .chain(extra)
+        {
+            args.extend(["--set", s]);
+        }
+        args.extend(["--out", out.to_str().unwrap(), "-q", "--no-fields"]);
+        monofrac(&args)
+    };
+    let o = sweep("injection.rate=1e-3,2e-3", &[], &out);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
@@ -307,26 +307,11 @@ fn sweep_runs_every_point_and_tabulates_them() {
 
     // a point that cannot converge (2 Newton iterations allowed, no step cuts): failed row
     let f = d.join("fail");
-    let o = monofrac(&[
-        "sweep",
-        "cases/kgd_toughness.toml",
-        "--vary",
+    let o = sweep(
         "solver.max_newton_iterations=2",
-        "--set",
-        "mesh.file=../meshes/kgd_half_h03.msh",
-        "--set",
-        "time.end=0.5",
-        "--set",
-        "time.output_times=[0.5]",
-        "--set",
-        "verify.times=[0.5]",
-        "--set",
-        "solver.max_step_cuts=0",
-        "--out",
-        f.to_str().unwrap(),
-        "-q",
-        "--no-fields",
-    ]);
+        &["solver.max_step_cuts=0"],
+        &f,
+    );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let csv = std::fs::read_to_string(f.join("sweep.csv")).unwrap();
     assert!(csv.lines().nth(1).unwrap().contains("failed"), "{csv}");
