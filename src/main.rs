@@ -110,6 +110,9 @@ enum Cmd {
         /// No per-step progress of the runs.
         #[arg(long, short)]
         quiet: bool,
+        /// Points run at once (each run is single-threaded: up to the number of cores).
+        #[arg(long, short, default_value_t = 1)]
+        jobs: usize,
     },
 }
 
@@ -214,6 +217,7 @@ fn main() -> ExitCode {
             out,
             no_fields,
             quiet,
+            jobs,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out/sweep").join(stem(&case)));
             let opts = monofrac::run::RunOptions {
@@ -221,7 +225,7 @@ fn main() -> ExitCode {
                 no_fields,
                 ..Default::default()
             };
-            monofrac::sweep::sweep_command(&case, &vary, &sets, &out, &opts)
+            monofrac::sweep::sweep_command(&case, &vary, &sets, &out, &opts, jobs)
         }
     };
     let root = monofrac::linalg::is_root();

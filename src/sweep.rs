@@ -9,7 +9,9 @@
 //! point: status, time reached, steps, Newton iterations, wall time, and the final metrics of
 //! DESIGN.md §6), `fracture_geometries.png` (one panel per point, same frame, coloured by
 //! failure mode) for scenes with fracturable regions, and `sweep.png` (lengths against the
-//! value) when one numeric key is varied. Exit code 3 when a point failed.
+//! value) when one numeric key is varied. Exit code 3 when a point failed. `--jobs N` runs N
+//! points at once in threads (each run is single-threaded; the faer backend only); the table
+//! keeps the points' order and their values do not depend on N.
 
 use std::path::{Path, PathBuf};
 
@@ -176,16 +178,23 @@ pub fn read_geometry(path: &Path) -> Option<(Vec<GeometrySegment>, Option<[f64; 
     Some((segs, bbox))
 }
 
-/// `monofrac sweep`.
+/// A finished point: its table row and whether it failed.
+type Finished = (Vec<String>, bool);
+
+/// `monofrac sweep`: `jobs` points run at once (each run is single-threaded).
 pub fn sweep_command(
     case: &Path,
     vary: &[Vary],
     sets: &[String],
     out: &Path,
     opts: &RunOptions,
+    jobs: usize,
 ) -> Result<(), (i32, String)> {
     if vary.is_empty() {
         return Err((2, "sweep: give at least one --vary KEY=v1,v2,...".into()));
+    }
+    if jobs == 0 {
+        return Err((2, "sweep: --jobs must be at least 1".into()));
     }
     let pts = points(vary);
     // validate every point before running any
@@ -195,44 +204,78 @@ pub fn sweep_command(
         s
     };
     for p in &pts {
-        Case::load(case, &point_sets(p)).map_err(|e| (2, e.to_string()))?;
+        let c = Case::load(case, &point_sets(p)).map_err(|e| (2, e.to_string()))?;
+        if jobs > 1 && c.linear_solver.backend() != "faer" {
+            return Err((
+                2,
+                format!(
+                    "{}: --jobs {jobs} runs points in threads of one process, which the {} backend does not support; use --jobs 1",
+                    case.display(),
+                    c.linear_solver.backend()
+                ),
+            ));
+        }
     }
     let io = |e: std::io::Error| (4, format!("{}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(io)?;
-    let keys: Vec<&str> = vary.iter().map(|v| v.key.as_str()).collect();
-    let mut header: Vec<String> = keys.iter().map(|k| k.to_string()).collect();
+    let mut header: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
     header.extend(COLUMNS.iter().map(|(h, _)| h.to_string()));
-    let mut rows: Vec<Vec<String>> = Vec::new();
-    let mut dirs: Vec<PathBuf> = Vec::new();
-    let mut failed = Vec::new();
-    let mut md = String::new();
+    let dirs: Vec<PathBuf> = pts.iter().map(|p| out.join(point_dir(p))).collect();
+    // per point: its row once it finished, and whether it failed
+    let done: std::sync::Mutex<Vec<Option<Finished>>> =
+        std::sync::Mutex::new(vec![None; pts.len()]);
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let wall = std::time::Instant::now();
-    for (i, p) in pts.iter().enumerate() {
-        let name = point_dir(p);
-        let dir = out.join(&name);
-        println!(
-            "sweep [{}/{}] {name} (elapsed {:.0} s)",
-            i + 1,
-            pts.len(),
-            wall.elapsed().as_secs_f64()
-        );
-        // a stale summary from an earlier sweep must not stand in for this run's
-        let _ = std::fs::remove_file(dir.join("summary.json"));
-        let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
-        match run_case(case, &point_sets(p), &dir, opts) {
-            Ok(_) => {}
-            Err(e) => {
-                println!("sweep [{}/{}] {name}: {e}", i + 1, pts.len());
-                failed.push(name.clone());
-            }
+    let n = pts.len();
+    let write_err: std::sync::Mutex<Option<(i32, String)>> = std::sync::Mutex::new(None);
+    std::thread::scope(|sc| {
+        for _ in 0..jobs.min(n) {
+            sc.spawn(|| loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                if i >= n {
+                    break;
+                }
+                let (p, dir) = (&pts[i], &dirs[i]);
+                let name = point_dir(p);
+                println!(
+                    "sweep [{}/{n}] {name} (elapsed {:.0} s)",
+                    i + 1,
+                    wall.elapsed().as_secs_f64()
+                );
+                // a stale summary from an earlier sweep must not stand in for this run's
+                let _ = std::fs::remove_file(dir.join("summary.json"));
+                let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
+                let failed = match run_case(case, &point_sets(p), dir, opts) {
+                    Ok(_) => false,
+                    Err(e) => {
+                        println!("sweep [{}/{n}] {name}: {e}", i + 1);
+                        true
+                    }
+                };
+                let mut r: Vec<String> = p.iter().map(|(_, v)| v.clone()).collect();
+                r.extend(row(dir));
+                let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
+                d[i] = Some((r, failed));
+                // the table so far, so an interrupted sweep keeps what it computed
+                let rows: Vec<Vec<String>> = d.iter().flatten().map(|(r, _)| r.clone()).collect();
+                if let Err(e) = write_tables(out, &header, &rows) {
+                    *write_err.lock().unwrap_or_else(|e| e.into_inner()) = Some(io(e));
+                }
+            });
         }
-        let mut r: Vec<String> = p.iter().map(|(_, v)| v.clone()).collect();
-        r.extend(row(&dir));
-        rows.push(r);
-        dirs.push(dir);
-        // the table so far, so an interrupted sweep keeps what it computed
-        md = write_tables(out, &header, &rows).map_err(io)?;
+    });
+    if let Some(e) = write_err.into_inner().unwrap_or_else(|e| e.into_inner()) {
+        return Err(e);
     }
+    let done = done.into_inner().unwrap_or_else(|e| e.into_inner());
+    let rows: Vec<Vec<String>> = done.iter().flatten().map(|(r, _)| r.clone()).collect();
+    let failed: Vec<String> = done
+        .iter()
+        .zip(&pts)
+        .filter(|(d, _)| d.as_ref().is_some_and(|(_, f)| *f))
+        .map(|(_, p)| point_dir(p))
+        .collect();
+    let md = write_tables(out, &header, &rows).map_err(io)?;
     println!("{md}");
     figures(out, vary, &pts, &dirs, &rows).map_err(|e| (4, e))?;
     println!("written: {}", out.join("sweep.csv").display());

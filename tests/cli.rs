@@ -250,14 +250,14 @@ fn carter_leakoff_closes_the_balance_and_is_bounded() {
 
 /// `monofrac sweep`: one row per point in sweep.csv with the run's status and metrics, one run
 /// folder each, the table's values those of the point's summary.json; twice the rate must give
-/// a longer fracture. A bad key stops the sweep before any run with a one-line input error; a point
+/// a longer fracture; with `--jobs 2` the same table. A bad key stops the sweep before any run with a one-line input error; a point
 /// that cannot converge is recorded as failed and the exit code is 3.
 #[test]
 fn sweep_runs_every_point_and_tabulates_them() {
     let d = tmp("sweep");
     let out = d.join("s");
     // the shipped toughness case on the coarse line mesh to t = 0.5 s, tables only
-    let sweep = |vary: &str, extra: &[&str], out: &Path| {
+    let sweep = |vary: &str, extra: &[&str], out: &Path, flags: &[&str]| {
         let mut args = vec!["sweep", "cases/kgd_toughness.toml", "--vary", vary];
         for s in [
             "mesh.file=../meshes/kgd_half_h03.msh",
@@ -271,9 +271,10 @@ fn sweep_runs_every_point_and_tabulates_them() {
             args.extend(["--set", s]);
         }
         args.extend(["--out", out.to_str().unwrap(), "-q", "--no-fields"]);
+        args.extend(flags);
         monofrac(&args)
     };
-    let o = sweep("injection.rate=1e-3,2e-3", &[], &out);
+    let o = sweep("injection.rate=1e-3,2e-3", &[], &out, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
@@ -291,6 +292,24 @@ fn sweep_runs_every_point_and_tabulates_them() {
     let own = s["final_metrics"]["half_length_m"].as_f64().unwrap();
     assert!((l(&b) - own).abs() <= 1e-6 * own, "{} vs {own}", l(&b));
     assert!(out.join("sweep.md").exists());
+
+    // two points at once: the same table, in the same order, but for the wall times
+    let par = d.join("par");
+    let o = sweep("injection.rate=1e-3,2e-3", &[], &par, &["--jobs", "2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv2 = std::fs::read_to_string(par.join("sweep.csv")).unwrap();
+    let strip = |c: &str| -> Vec<Vec<String>> {
+        c.lines()
+            .map(|l| {
+                l.split(',')
+                    .enumerate()
+                    .filter(|(i, _)| *i != col("wall_time_s"))
+                    .map(|(_, v)| v.to_string())
+                    .collect()
+            })
+            .collect()
+    };
+    assert_eq!(strip(&csv), strip(&csv2));
 
     // a bad key: nothing runs
     let bad = d.join("bad");
@@ -311,6 +330,7 @@ fn sweep_runs_every_point_and_tabulates_them() {
         "solver.max_newton_iterations=2",
         &["solver.max_step_cuts=0"],
         &f,
+        &[],
     );
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let csv = std::fs::read_to_string(f.join("sweep.csv")).unwrap();
