@@ -90,7 +90,7 @@ pub struct Model {
     pub terms: Vec<Box<dyn Term>>,
     pub law: Option<CohesiveLaw>,
     /// Strength factor of each interface element (`cohesive.weibull_modulus`); empty:
-    /// homogeneous ([`Model::strength_of`]).
+    /// homogeneous ([`CohesiveLaw::at`] applies it).
     pub strength: Arc<Vec<f64>>,
     pub storage: Option<FractureStorage>,
     pub leakoff: Option<CarterLeakoff>,
@@ -148,11 +148,6 @@ pub fn weibull_factors(n: usize, m: f64, seed: u64) -> Vec<f64> {
 }
 
 impl Model {
-    /// Strength factor of interface element `e` (1 for a homogeneous interface).
-    pub fn strength_of(&self, e: usize) -> f64 {
-        self.strength.get(e).copied().unwrap_or(1.0)
-    }
-
     /// Cohesive process-zone length l_cz over the interface element size h_f (∞ without
     /// interfaces): below ~2 the softening is unresolved (a warning at build, a hint when a step
     /// fails).
@@ -548,8 +543,8 @@ impl Model {
                 // p0 = −tn where it acts (notch, perforation): zero normal effective traction.
                 let tn_eff = tn * (1.0 - omega0[e]);
                 g.delta_init[q] = law.map_or([ts / k_law, tn_eff / k_law], |l| {
-                    let l = strength.get(e).map_or(l, |&f| l.with_strength(f));
-                    l.initial_opening(ts, tn_eff, hist0.damage[e][q])
+                    l.at(&strength, e)
+                        .initial_opening(ts, tn_eff, hist0.damage[e][q])
                 });
                 // the front-jump estimate concerns the path the fracture follows: the lines
                 // where there are any (a fracturable region has edges in every direction)

@@ -85,7 +85,7 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
         let f = e as f64 / ne as f64;
         // openings of this element's law (a heterogeneous strength scales them), so every
         // point keeps its designed distance from the kinks
-        let (d0, df) = law.with_strength(m.strength_of(e)).mode_i_openings();
+        let (d0, df) = law.at(&m.strength, e).mode_i_openings();
         d0_min = d0_min.min(d0);
         for k in 0..g.npt {
             // thirds: compression → elastic → softening → broken

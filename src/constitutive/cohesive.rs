@@ -117,6 +117,19 @@ impl CohesiveLaw {
         }
     }
 
+    /// The law of interface element `e` of a heterogeneous interface with the per-element
+    /// strength factors `strength` ([`CohesiveLaw::with_strength`]); the law itself where
+    /// there are none (a homogeneous interface).
+    pub fn at(self, strength: &[f64], e: usize) -> Self {
+        strength.get(e).map_or(self, |&f| self.with_strength(f))
+    }
+
+    /// Whether the friction's stick stiffness is the soft `limit/γ_c` rather than the penalty
+    /// k: an allowable elastic slip is set and exceeds the window `limit/k`.
+    fn soft_stick(&self, limit: f64) -> bool {
+        self.elastic_slip > 0.0 && limit < self.k * self.elastic_slip
+    }
+
     /// Opening at which mode-I damage starts and the opening at full failure (pure mode I).
     pub fn mode_i_openings(&self) -> (f64, f64) {
         let d0 = self.sigma_t / self.k;
@@ -187,12 +200,11 @@ impl CohesiveLaw {
             -(-2.0 * g * tn / self.k).sqrt()
         };
         let limit = -tn * self.friction + self.residual_cohesion;
-        let ds =
-            if ts.abs() <= limit && self.elastic_slip > 0.0 && limit < self.k * self.elastic_slip {
-                ts * self.elastic_slip / limit
-            } else {
-                ts / self.k
-            };
+        let ds = if ts.abs() <= limit && self.soft_stick(limit) {
+            ts * self.elastic_slip / limit
+        } else {
+            ts / self.k
+        };
         [ds, dn]
     }
 
@@ -260,7 +272,7 @@ impl CohesiveLaw {
         if dn < 0.0 && (self.friction > 0.0 || self.residual_cohesion > 0.0) {
             let limit = -tn * self.friction + self.residual_cohesion;
             // stick stiffness: the penalty k, or the limit over the allowable elastic slip
-            let soft = self.elastic_slip > 0.0 && limit.re() < self.k * self.elastic_slip;
+            let soft = self.soft_stick(limit.re());
             let elastic = s - sp_old;
             let trial = if soft {
                 limit * elastic / self.elastic_slip

@@ -597,9 +597,7 @@ impl Simulation {
                         for k in 0..geo.elems[e].npt {
                             let j = geo.jump(e, k, x);
                             let d0 = self.hist.damage[e][k];
-                            let r = law
-                                .with_strength(self.model.strength_of(e))
-                                .respond(j[0], j[1], d0);
+                            let r = law.at(&self.model.strength, e).respond(j[0], j[1], d0);
                             let f = (j[1] >= 0.0, r.damage > d0, r.damage >= 1.0);
                             flags.push((e, k, f, j, r.damage));
                         }
@@ -845,9 +843,7 @@ impl Simulation {
             for k in 0..geo.elems[e].npt {
                 let j = geo.jump(e, k, x);
                 let d0 = self.hist.damage[e][k];
-                let r = law
-                    .with_strength(self.model.strength_of(e))
-                    .respond(j[0], j[1], d0);
+                let r = law.at(&self.model.strength, e).respond(j[0], j[1], d0);
                 out.push(if r.damage >= 1.0 {
                     2
                 } else if r.damage > d0 {
@@ -873,7 +869,7 @@ impl Simulation {
                 for (k, dk) in d.iter_mut().enumerate().take(geo.elems[e].npt) {
                     let j = geo.jump(e, k, x);
                     *dk = law
-                        .with_strength(self.model.strength_of(e))
+                        .at(&self.model.strength, e)
                         .respond_full(j[0], j[1], self.hist.damage[e][k], 0.0, false, dt)
                         .damage;
                 }
@@ -984,7 +980,7 @@ impl Simulation {
                     let j = geo.jump(e, k, &x);
                     let (d0, sp) = (self.hist.damage[e][k], self.hist.slip_p[e][k]);
                     let r = law
-                        .with_strength(self.model.strength_of(e))
+                        .at(&self.model.strength, e)
                         .respond_full(j[0], j[1], d0, sp, false, dt);
                     self.hist.damage[e][k] = r.damage;
                     self.hist.slip_p[e][k] = r.plastic_slip;
@@ -1196,7 +1192,7 @@ fn update_cover(model: &Model, cover: &mut [[f64; 2]], damage: &[[f64; 3]], x: &
             .iter()
             .map(|&(_, k)| {
                 let j = geo.jump(e, k, x);
-                law.with_strength(model.strength_of(e))
+                law.at(&model.strength, e)
                     .respond(j[0], j[1], damage[e][k])
                     .damage
                     > 0.0
@@ -1209,10 +1205,7 @@ fn update_cover(model: &Model, cover: &mut [[f64; 2]], damage: &[[f64; 3]], x: &
         };
         let onset = |xi: f64| {
             let j = geo.jump_at(e, order, xi, x);
-            law.with_strength(model.strength_of(e))
-                .respond(j[0], j[1], 0.0)
-                .damage
-                > 0.0
+            law.at(&model.strength, e).respond(j[0], j[1], 0.0).damage > 0.0
         };
         // bisection between a dry and a wet coordinate
         let front = |mut dry: f64, mut wet: f64| {

@@ -39,10 +39,7 @@ impl Term for Cohesive {
         let g = &self.geo.elems[e];
         let npt = g.npt;
         let m = 4 * npt;
-        let law = self
-            .strength
-            .get(e)
-            .map_or(self.law, |&f| self.law.with_strength(f));
+        let law = self.law.at(&self.strength, e);
         for q in 0..npt {
             let d = self.geo.jump(e, q, ctx.x);
             let resp = law.respond_full(
