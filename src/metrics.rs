@@ -64,6 +64,29 @@ pub struct FractureMetrics {
     pub shear_failures: usize,
     /// Fluid content of the modelled fracture (m² per m of height).
     pub fracture_volume_model: f64,
+    /// Fully broken length connected to the injection point (modelled domain, m).
+    #[serde(default)]
+    pub connected_length_m: f64,
+    /// Each cluster's fracture (scenes with several clusters; empty with one).
+    #[serde(default)]
+    pub clusters: Vec<ClusterMetrics>,
+}
+
+/// Metrics of one cluster's fracture.
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+pub struct ClusterMetrics {
+    pub name: String,
+    /// Fully broken length connected to the cluster, whole fracture (both wings: the modelled
+    /// length / share), m.
+    pub length_m: f64,
+    /// Half-length along the fracture from the cluster (modelled wing), m.
+    pub half_length_m: f64,
+    pub inlet_pressure_pa: f64,
+    pub net_pressure_pa: f64,
+    pub inlet_aperture_m: f64,
+    pub branch_count: usize,
+    /// Fluid stored in the cluster's fracture, whole fracture (m² per m of height).
+    pub volume_m2: f64,
 }
 
 /// How interface element `e` (with `npt` points) has failed: not fully broken, or broken in
@@ -120,9 +143,94 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
             }
         }
     }
-    let Some(ip) = &model.inj_point else {
+    if model.clusters.is_empty() {
         return m;
+    }
+    if model.clusters.len() == 1 {
+        cluster_metrics(model, x, h, &broken, 0, &mut m);
+        return m;
+    }
+    // several clusters: each fracture's own metrics; the network-wide fields are those of the
+    // longest fracture, with the branch count summed over the clusters
+    let mut per = Vec::new();
+    for c in 0..model.clusters.len() {
+        let mut mc = FractureMetrics {
+            fracture_volume_model: cluster_volume(model, x, h, c),
+            ..Default::default()
+        };
+        cluster_metrics(model, x, h, &broken, c, &mut mc);
+        per.push(mc);
+    }
+    let share = model.share();
+    m.clusters = per
+        .iter()
+        .zip(&model.clusters)
+        .map(|(mc, ip)| ClusterMetrics {
+            name: ip.name.clone(),
+            length_m: mc.connected_length_m / share,
+            half_length_m: mc.half_length_m,
+            inlet_pressure_pa: mc.inlet_pressure_pa,
+            net_pressure_pa: mc.net_pressure_pa,
+            inlet_aperture_m: mc.inlet_aperture_m,
+            branch_count: mc.branch_count,
+            volume_m2: mc.fracture_volume_model / share,
+        })
+        .collect();
+    let branches = per.iter().map(|mc| mc.branch_count).sum();
+    if let Some(longest) = per
+        .into_iter()
+        .max_by(|a, b| a.half_length_m.total_cmp(&b.half_length_m))
+    {
+        m.half_length_m = longest.half_length_m;
+        m.tip_length_m = longest.tip_length_m;
+        m.process_zone_length_m = longest.process_zone_length_m;
+        m.inlet_aperture_m = longest.inlet_aperture_m;
+        m.inlet_pressure_pa = longest.inlet_pressure_pa;
+        m.net_pressure_pa = longest.net_pressure_pa;
+        m.chord_length_m = longest.chord_length_m;
+        m.tortuosity = longest.tortuosity;
+        m.final_angle_to_shmax_deg = longest.final_angle_to_shmax_deg;
+        m.equivalent_length_m = longest.equivalent_length_m;
+        m.connected_length_m = longest.connected_length_m;
+    }
+    m.branch_count = branches;
+    m
+}
+
+/// Fluid stored in the wetted elements nearer to cluster `c` than to any other (m², modelled).
+fn cluster_volume(model: &Model, x: &[f64], h: &History, c: usize) -> f64 {
+    let Some(st) = &model.storage else {
+        return 0.0;
     };
+    let nearest = |p: usize| {
+        (0..model.clusters.len())
+            .min_by(|&a, &b| model.cluster_dist[a][p].total_cmp(&model.cluster_dist[b][p]))
+            .unwrap_or(0)
+    };
+    let mut v = 0.0;
+    for (e, g) in model.geo.elems.iter().enumerate() {
+        if h.wet[e] && nearest(g.pnodes[0]) == c {
+            let w = st.content(e, x);
+            v += w[0] + w[1];
+        }
+    }
+    v
+}
+
+/// The metrics of the fracture grown from cluster `c` (its inlet, tip, chord, branches) into
+/// `m`; `m.fracture_volume_model` is the fluid it holds.
+fn cluster_metrics(
+    model: &Model,
+    x: &[f64],
+    h: &History,
+    broken: &dyn Fn(usize) -> bool,
+    c: usize,
+    m: &mut FractureMetrics,
+) {
+    let geo = &model.geo;
+    let ne = geo.elems.len();
+    let ip = &model.clusters[c];
+    let dist = &model.cluster_dist[c];
     let base = 2 * model.dofs.n_nodes;
     if model.dofs.n_pnodes > 0 {
         m.inlet_pressure_pa = x[base + ip.pnode];
@@ -152,14 +260,18 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
         };
         m.inlet_aperture_m = geo.aperture(e, k, x);
     }
-    // Reachability from the injection point through fully broken elements.
+    // The fracture of this injection point: the fully broken elements it reaches through
+    // broken or fluid-filled ones (a cluster squeezed by its neighbours' stress shadows feeds
+    // its fracture through a pinched, partly damaged stretch near the wellbore).
+    let conducts = |e: usize| broken(e) || h.wet[e];
+    // Reachability from the injection point through conducting elements.
     let np = model.padj.len();
     let mut reached = vec![false; np];
     let mut stack = vec![ip.pnode];
     reached[ip.pnode] = true;
     while let Some(v) = stack.pop() {
         for &(w, e) in &model.padj[v] {
-            if !reached[w] && broken(e) {
+            if !reached[w] && conducts(e) {
                 reached[w] = true;
                 stack.push(w);
             }
@@ -170,7 +282,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     for e in 0..ne {
         let g = &geo.elems[e];
         let (pa, pb) = (g.pnodes[0], g.pnodes[1]);
-        let (da, db) = (model.dist_inj[pa], model.dist_inj[pb]);
+        let (da, db) = (dist[pa], dist[pb]);
         if !(reached[pa] || reached[pb]) || !da.is_finite() || !db.is_finite() {
             continue;
         }
@@ -233,18 +345,20 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     if m.chord_length_m > 0.0 {
         m.tortuosity = connected_length / wings / m.chord_length_m;
     }
-    broken_paths(model, &broken, &reached, ip.pnode, &mut m);
+    m.connected_length_m = connected_length;
+    broken_paths(model, broken, &conducts, &reached, ip.pnode, m);
     if m.inlet_aperture_m > 0.0 {
         m.equivalent_length_m =
             4.0 * m.fracture_volume_model / wings / (std::f64::consts::PI * m.inlet_aperture_m);
     }
-    m
 }
 
-/// Branch count and final angle of the broken network reached from the injection node `inj`.
+/// Branch count and final angle of the broken network reached from the injection node `inj`
+/// (through the elements that `conducts`: broken or fluid-filled).
 fn broken_paths(
     model: &Model,
     broken: &dyn Fn(usize) -> bool,
+    conducts: &dyn Fn(usize) -> bool,
     reached: &[bool],
     inj: usize,
     m: &mut FractureMetrics,
@@ -258,11 +372,44 @@ fn broken_paths(
             degree[g.pnodes[1]] += 1;
         }
     }
-    m.branch_count = (0..np).filter(|&i| i != inj && degree[i] == 1).count();
-    // longest shortest path along broken elements
-    let (dist, prev) = crate::model::network_distances(&model.padj, geo, inj, broken);
+    // shortest paths from the injection point through conducting elements
+    let (dist, prev) = crate::model::network_distances(&model.padj, geo, &[inj], conducts);
+    // an end of the broken network where fluid arrives from the injection side through a
+    // conducting, unbroken stretch (a pinch near the wellbore) is not a branch tip
+    let fed = |i: usize| {
+        model.padj[i]
+            .iter()
+            .any(|&(w, e)| !broken(e) && conducts(e) && dist[w] < dist[i])
+    };
+    m.branch_count = (0..np)
+        .filter(|&i| i != inj && degree[i] == 1 && !fed(i))
+        .count();
+    // the pinched stretches belong to the fracture's length: walk back from each fed end to
+    // the injection point along the shortest conducting path
+    let mut counted = vec![false; geo.elems.len()];
+    for i in (0..np).filter(|&i| i != inj && degree[i] >= 1 && fed(i)) {
+        let mut v = i;
+        while prev[v] != usize::MAX {
+            let u = prev[v];
+            let e = model.padj[v]
+                .iter()
+                .filter(|&&(w, e)| w == u && conducts(e))
+                .map(|&(_, e)| e)
+                .min_by(|&a, &b| geo.elems[a].length.total_cmp(&geo.elems[b].length));
+            let Some(e) = e else { break };
+            if broken(e) {
+                break;
+            }
+            if !counted[e] {
+                counted[e] = true;
+                m.connected_length_m += geo.elems[e].length;
+            }
+            v = u;
+        }
+    }
+    // the longest path ends at the farthest node of the broken network
     let Some(tip) = (0..np)
-        .filter(|&i| dist[i].is_finite() && i != inj)
+        .filter(|&i| dist[i].is_finite() && i != inj && degree[i] > 0)
         .max_by(|&a, &b| dist[a].total_cmp(&dist[b]))
     else {
         return;

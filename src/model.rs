@@ -30,6 +30,7 @@ use crate::terms::{
     },
     stress_div::StressDivergence,
     traction::BoundaryTraction,
+    wellbore::Wellbore,
     History, InterfaceGeometry, Term,
 };
 
@@ -71,9 +72,11 @@ pub const FRONT_JUMP_FIT: f64 = 0.12;
 /// interface element length (Abaqus' default for penalty friction, F_f = 0.005).
 pub const ELASTIC_SLIP_FRACTION: f64 = 0.005;
 
-/// The injection point.
+/// An injection point: the `[injection]` point or one perforation cluster of a wellbore.
 #[derive(Clone, Debug)]
 pub struct InjectionPoint {
+    /// `c1`, `c2`, … in wellbore order (`c1` for `[injection]`).
+    pub name: String,
     pub pnode: usize,
     pub var: usize,
     /// Normal in-situ stress on the fracture plane at the injection point (Pa, compression +).
@@ -94,14 +97,21 @@ pub struct Model {
     pub strength: Arc<Vec<f64>>,
     pub storage: Option<FractureStorage>,
     pub leakoff: Option<CarterLeakoff>,
+    /// The pumping of `[injection]` or of a wellbore with an equal split.
     pub injection: Option<Injection>,
-    pub inj_point: Option<InjectionPoint>,
+    /// The wellbore of a solved split (its rates and pressure are unknowns).
+    pub wellbore: Option<Wellbore>,
+    /// The injection points: one for `[injection]`, the clusters of `[wellbore]` in order.
+    pub clusters: Vec<InjectionPoint>,
+    /// Distance of each pressure node from each cluster along the fracture network (m).
+    pub cluster_dist: Vec<Vec<f64>>,
     pub x0: Vec<f64>,
     pub hist0: History,
     pub scales: Scales,
     pub e_prime: f64,
     pub sigma0: [f64; 3],
-    /// Distance of each pressure node from the injection point along the fracture network (m).
+    /// Distance of each pressure node from the nearest injection point along the fracture
+    /// network (m).
     pub dist_inj: Vec<f64>,
     /// Pressure-node adjacency: (neighbour, element).
     pub padj: Vec<Vec<(usize, usize)>>,
@@ -155,6 +165,11 @@ impl Model {
         self.law.map_or(f64::INFINITY, |l| {
             l.process_zone_length(self.e_prime) / self.h_frac
         })
+    }
+
+    /// Fraction of each fracture in the modelled domain (`injection.share`, `wellbore.share`).
+    pub fn share(&self) -> f64 {
+        self.clusters.first().map_or(1.0, |c| c.share)
     }
 
     /// Builds the model of `case`.
@@ -231,7 +246,18 @@ impl Model {
                 }
             })
             .collect();
-        let nv = 2 * n_nodes + n_pnodes + n_mnodes;
+        // the wellbore's unknowns: each cluster's rate and the wellbore pressure
+        let well_solved = has_pf
+            && case
+                .wellbore
+                .as_ref()
+                .is_some_and(|w| w.split == crate::case::Split::Friction);
+        let n_wvars = if well_solved {
+            case.wellbore.as_ref().map_or(0, |w| w.n_clusters + 1)
+        } else {
+            0
+        };
+        let nv = 2 * n_nodes + n_pnodes + n_mnodes + n_wvars;
         // initial (hydrostatic) pore pressure of each p_m variable
         let pp = &case.pore_pressure;
         let rho_g = [
@@ -251,7 +277,7 @@ impl Model {
         // ---- boundary conditions
         let mut fixed = vec![false; nv];
         let mut x0 = vec![0.0; nv];
-        x0[pm_first..].copy_from_slice(&p_ref);
+        x0[pm_first..pm_first + n_mnodes].copy_from_slice(&p_ref);
         let mut traction_edges = Vec::new();
         let mut inflow_edges: Vec<([usize; 2], [f64; 2])> = Vec::new();
         let names = || {
@@ -431,8 +457,8 @@ impl Model {
             padj[ie.pnodes[0]].push((ie.pnodes[1], e));
             padj[ie.pnodes[1]].push((ie.pnodes[0], e));
         }
-        let mut inj_point = None;
-        let mut dist_inj = vec![f64::INFINITY; np_all];
+        // the injection points: `[injection]`, or the clusters of `[wellbore]` in wellbore order
+        let mut sources: Vec<(String, usize, String)> = Vec::new(); // (name, base node, key)
         if let Some(inj) = &case.injection {
             let g = mesh.point_group(&inj.point).ok_or_else(|| {
                 cerr(format!(
@@ -447,26 +473,90 @@ impl Model {
                     inj.point
                 ))
             })?;
-            let pn = mesh.interfaces.pnode_at_base(base).ok_or_else(|| {
-                let p = mesh.nodes[base];
+            sources.push((
+                "c1".into(),
+                base,
+                format!("injection.point = \"{}\"", inj.point),
+            ));
+        }
+        if let (Some(w), true) = (&case.wellbore, has_pf) {
+            let (dx, dy) = (
+                w.azimuth_deg.to_radians().cos(),
+                w.azimuth_deg.to_radians().sin(),
+            );
+            // candidate nodes: the base nodes of the fracture paths' pressure nodes
+            let cands: Vec<usize> = mesh.interfaces.pnode_base.clone();
+            let tol = 0.25 * h_frac;
+            for c in 0..w.n_clusters {
+                let off = (c as f64 - 0.5 * (w.n_clusters as f64 - 1.0)) * w.cluster_spacing;
+                let p = [w.origin[0] + off * dx, w.origin[1] + off * dy];
+                let near = cands
+                    .iter()
+                    .map(|&b| {
+                        let q = mesh.nodes[b];
+                        (b, ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt())
+                    })
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                match near {
+                    Some((b, d)) if d <= tol => sources.push((
+                        format!("c{}", c + 1),
+                        b,
+                        format!("wellbore cluster c{}", c + 1),
+                    )),
+                    _ => {
+                        return Err(cerr(format!(
+                            "wellbore: cluster c{} at ({:.4}, {:.4}) (origin, azimuth_deg, cluster_spacing) is not a node of any fracture path (nearest path node {}; mesh.fracture_paths = {:?}; hint: the paths must pass through every cluster)",
+                            c + 1,
+                            p[0],
+                            p[1],
+                            near.map_or("none".into(), |(_, d)| format!("{d:.4} m away")),
+                            case.mesh.fracture_paths
+                        )))
+                    }
+                }
+            }
+        }
+        let mut clusters = Vec::new();
+        let mut cluster_dist = Vec::new();
+        for (name, base, key) in &sources {
+            let pn = mesh.interfaces.pnode_at_base(*base).ok_or_else(|| {
+                let p = mesh.nodes[*base];
                 cerr(format!(
-                    "injection.point = \"{}\" at ({:.4}, {:.4}) is not on any fracture path (mesh.fracture_paths = {:?}; hint: embed the point in a path curve so it is a node of the path)",
-                    inj.point, p[0], p[1], case.mesh.fracture_paths
+                    "{key} at ({:.4}, {:.4}) is not on any fracture path (mesh.fracture_paths = {:?}; hint: embed the point in a path curve so it is a node of the path)",
+                    p[0], p[1], case.mesh.fracture_paths
                 ))
             })?;
-            dist_inj = network_distances(&padj, &geo0, pn, |_| true).0;
+            if let Some(other) = clusters.iter().find(|c: &&InjectionPoint| c.pnode == pn) {
+                return Err(cerr(format!(
+                    "{key}: the same node as cluster {} (wellbore.cluster_spacing too small for the mesh)",
+                    other.name
+                )));
+            }
+            cluster_dist.push(network_distances(&padj, &geo0, &[pn], |_| true).0);
             let e0 = padj[pn].first().map(|&(_, e)| e).unwrap_or(0);
             let gq = &geo0.elems[e0];
             let k = if gq.pnodes[0] == pn { 0 } else { 1 };
             let tr = traction(sigma0, gq.n[k]);
             let closure = -(tr[0] * gq.n[k][0] + tr[1] * gq.n[k][1]);
-            inj_point = Some(InjectionPoint {
+            clusters.push(InjectionPoint {
+                name: name.clone(),
                 pnode: pn,
                 var: 2 * n_nodes + pn,
                 closure,
-                share: inj.share,
+                share: case
+                    .injection
+                    .as_ref()
+                    .map(|i| i.share)
+                    .or(case.wellbore.as_ref().map(|w| w.share))
+                    .unwrap_or(1.0),
             });
         }
+        let dist_inj = if clusters.is_empty() {
+            vec![f64::INFINITY; np_all]
+        } else {
+            let pns: Vec<usize> = clusters.iter().map(|c| c.pnode).collect();
+            network_distances(&padj, &geo0, &pns, |_| true).0
+        };
 
         // ---- interface initial state: δ_init, notch, wetting
         let ne = geo0.elems.len();
@@ -608,7 +698,7 @@ impl Model {
         let geo = Arc::new(geo);
 
         // ---- unknowns
-        let dofs = DofMap::new(n_nodes, n_pnodes, n_mnodes, &fixed, &ties);
+        let dofs = DofMap::new(n_nodes, n_pnodes, n_mnodes, n_wvars, &fixed, &ties);
 
         // ---- materials by region
         let nreg = mesh.regions.len().max(1);
@@ -727,6 +817,7 @@ impl Model {
         let mut coupled = None;
         let mut leakoff = None;
         let mut injection = None;
+        let mut wellbore = None;
         if has_pf {
             let p_ref: Vec<f64> = (0..n_pnodes).map(|i| x0[2 * n_nodes + i]).collect();
             let st = FractureStorage {
@@ -745,16 +836,64 @@ impl Model {
                 viscosity: case.fluid.viscosity,
                 residual_aperture: w_res,
             }));
-            let inj = case.injection.as_ref().expect("has_pf implies injection");
-            let ip = inj_point.as_ref().expect("injection point resolved");
-            let injt = Injection {
-                var: ip.var,
-                rate: inj.rate * inj.share,
-                start: inj.start,
-                stop: inj.stop.unwrap_or(f64::INFINITY),
-            };
-            terms.push(Box::new(injt.clone()));
-            injection = Some(injt);
+            let pf_vars: Vec<usize> = clusters.iter().map(|c| c.var).collect();
+            if let Some(inj) = &case.injection {
+                let injt = Injection {
+                    vars: pf_vars,
+                    rate: inj.rate * inj.share,
+                    start: inj.start,
+                    stop: inj.stop.unwrap_or(f64::INFINITY),
+                };
+                terms.push(Box::new(injt.clone()));
+                injection = Some(injt);
+            } else if let Some(w) = &case.wellbore {
+                let rate = w.total_rate / w.height;
+                let (start, stop) = (w.start, w.stop.unwrap_or(f64::INFINITY));
+                if n_wvars == 0 {
+                    let injt = Injection {
+                        vars: pf_vars,
+                        rate: rate * w.share,
+                        start,
+                        stop,
+                    };
+                    terms.push(Box::new(injt.clone()));
+                    injection = Some(injt);
+                } else {
+                    let first = dofs.well_first();
+                    let nc = clusters.len();
+                    let a = case.perforation.as_ref().map_or(0.0, |p| {
+                        p.friction_coefficient(case.fluid.density, w.height)
+                    });
+                    // the stress scale of the rows below (see `scales`), for the perforation rows
+                    let p_ref = stress_scale(&case, law, &mesh);
+                    let q_ref = (rate * w.share / nc as f64).max(f64::MIN_POSITIVE);
+                    let wb = Wellbore {
+                        pf_vars,
+                        q_vars: (first..first + nc).collect(),
+                        pw_var: first + nc,
+                        friction: vec![a; nc],
+                        share: w.share,
+                        rate,
+                        start,
+                        stop,
+                        row_scale: q_ref / p_ref,
+                    };
+                    // start from the equal split at the closure pressure of the clusters
+                    let q0 = if start <= case.time.start {
+                        rate / nc as f64
+                    } else {
+                        0.0
+                    };
+                    let mut pw0: f64 = 0.0;
+                    for (c, ip) in clusters.iter().enumerate() {
+                        x0[wb.q_vars[c]] = q0;
+                        pw0 = pw0.max(x0[ip.var] + wb.perforation_drop(c, q0));
+                    }
+                    x0[wb.pw_var] = pw0;
+                    terms.push(Box::new(wb.clone()));
+                    wellbore = Some(wb);
+                }
+            }
             if case.leakoff.model == LeakoffModel::Carter {
                 let lk = CarterLeakoff {
                     geo: geo.clone(),
@@ -798,30 +937,27 @@ impl Model {
         }
 
         // ---- scales
-        let stress = case
-            .stress
-            .shmin_compressive
-            .max(case.stress.shmax_compressive)
-            .max(law.map_or(0.0, |l| l.sigma_t))
-            .max(case.loads.top_traction_compressive.map_or(0.0, f64::abs))
-            .max({
-                let bb = mesh.bbox();
-                case.loads.plate_force.map_or(0.0, f64::abs) / (bb[2] - bb[0]).max(1e-300)
-            })
-            .max(1e5);
+        let stress = stress_scale(&case, law, &mesh);
         let length = if h_frac.is_finite() {
             h_frac
         } else {
             mesh.h_min() * mesh.order as f64
         };
         let u = stress * length / e_prime;
-        let q = injection.as_ref().map_or(0.0, |i| i.rate);
+        // the rate of one injection point
+        let q = injection
+            .as_ref()
+            .map(|i| i.rate / i.vars.len().max(1) as f64)
+            .or(wellbore
+                .as_ref()
+                .map(|w| w.rate * w.share / w.q_vars.len() as f64))
+            .unwrap_or(0.0);
         let q = if q > 0.0 {
             q
         } else {
             length * u / case.time.end
         };
-        let q_m = if injection.as_ref().is_some_and(|i| i.rate > 0.0) {
+        let q_m = if q > 0.0 && (injection.is_some() || wellbore.is_some()) {
             q
         } else {
             // undrained content change of the domain under `stress`, per time.end
@@ -854,7 +990,9 @@ impl Model {
             storage,
             leakoff,
             injection,
-            inj_point,
+            wellbore,
+            clusters,
+            cluster_dist,
             x0,
             hist0,
             scales,
@@ -882,12 +1020,10 @@ impl Model {
     /// Typical magnitude of each variable (for scaling and finite-difference checks).
     pub fn var_scales(&self) -> Vec<f64> {
         (0..self.dofs.n_vars())
-            .map(|v| {
-                if v < 2 * self.dofs.n_nodes {
-                    self.scales.u
-                } else {
-                    self.scales.p
-                }
+            .map(|v| match self.dofs.var_field(v) {
+                Field::U => self.scales.u,
+                Field::Qc => self.scales.q,
+                Field::Pf | Field::Pm | Field::Pw => self.scales.p,
             })
             .collect()
     }
@@ -936,13 +1072,29 @@ fn outward_normal(mesh: &Mesh, e: &crate::mesh::GroupEdge) -> [f64; 2] {
     nrm
 }
 
-/// Shortest distances (m) along the interface elements from pressure node `from`, through the
-/// elements `pass` lets through (Dijkstra over `padj`: (neighbour, element) per node), and each
-/// node's predecessor on its shortest path (`usize::MAX` for `from` and unreached nodes).
+/// The stress scale of the unknowns and rows (Pa): the largest of the in-situ stresses, the
+/// tensile strength and the prescribed loads, at least 0.1 MPa.
+fn stress_scale(case: &Case, law: Option<CohesiveLaw>, mesh: &Mesh) -> f64 {
+    case.stress
+        .shmin_compressive
+        .max(case.stress.shmax_compressive)
+        .max(law.map_or(0.0, |l| l.sigma_t))
+        .max(case.loads.top_traction_compressive.map_or(0.0, f64::abs))
+        .max({
+            let bb = mesh.bbox();
+            case.loads.plate_force.map_or(0.0, f64::abs) / (bb[2] - bb[0]).max(1e-300)
+        })
+        .max(1e5)
+}
+
+/// Shortest distances (m) along the interface elements from the nearest of the pressure nodes
+/// `from`, through the elements `pass` lets through (Dijkstra over `padj`: (neighbour, element)
+/// per node), and each node's predecessor on its shortest path (`usize::MAX` for the sources
+/// and unreached nodes).
 pub fn network_distances(
     padj: &[Vec<(usize, usize)>],
     geo: &InterfaceGeometry,
-    from: usize,
+    from: &[usize],
     pass: impl Fn(usize) -> bool,
 ) -> (Vec<f64>, Vec<usize>) {
     /// f64 with a total order, for the heap (distances are finite and non-negative).
@@ -962,8 +1114,10 @@ pub fn network_distances(
     let mut dist = vec![f64::INFINITY; padj.len()];
     let mut prev = vec![usize::MAX; padj.len()];
     let mut heap = BinaryHeap::new();
-    dist[from] = 0.0;
-    heap.push(std::cmp::Reverse((Ord64(0.0), from)));
+    for &f in from {
+        dist[f] = 0.0;
+        heap.push(std::cmp::Reverse((Ord64(0.0), f)));
+    }
     while let Some(std::cmp::Reverse((Ord64(d), v))) = heap.pop() {
         if d > dist[v] {
             continue;

@@ -127,6 +127,8 @@ pub struct DofCounts {
     pub u: usize,
     pub p_f: usize,
     pub p_m: usize,
+    /// Cluster rates and the wellbore pressure (a wellbore with a solved split).
+    pub wellbore: usize,
     pub total: usize,
     pub jacobian_nnz: usize,
 }
@@ -175,7 +177,7 @@ pub struct RunResult {
 }
 
 fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics) -> Row {
-    let share = sim.model.inj_point.as_ref().map_or(1.0, |p| p.share);
+    let share = sim.model.share();
     let stored = sim.fracture_volume();
     let mb = sim.mass_balance_error();
     Row {
@@ -200,13 +202,36 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         residual_u: rep.map_or(0.0, |r| r.res_u),
         residual_pf: rep.map_or(0.0, |r| r.res_p),
         factor_s: rep.map_or(0.0, |r| r.factor_s),
-        cluster_lengths: if sim.model.inj_point.is_some() {
-            vec![met.half_length_m]
-        } else {
-            Vec::new()
-        },
+        cluster_lengths: cluster_lengths(&sim.model, met),
         extra: extra_values(sim, rep, met),
     }
+}
+
+/// Whole-fracture length of each cluster's fracture (m): the fully broken length connected to
+/// it, over the share of the fracture in the model.
+fn cluster_lengths(m: &Model, met: &FractureMetrics) -> Vec<f64> {
+    if m.clusters.len() > 1 {
+        met.clusters.iter().map(|c| c.length_m).collect()
+    } else if m.clusters.is_empty() {
+        Vec::new()
+    } else {
+        vec![met.connected_length_m / m.share()]
+    }
+}
+
+/// Each cluster's rate (m³/s: the 2D rate times `wellbore.height`) during the last step: the
+/// solved rates of a friction split, else the pumped rate over the clusters.
+pub fn cluster_rates(sim: &Simulation) -> Vec<f64> {
+    let m = &sim.model;
+    let Some(w) = &m.case.wellbore else {
+        return Vec::new();
+    };
+    if let Some(wb) = &m.wellbore {
+        return wb.rates(&sim.x).iter().map(|q| q * w.height).collect();
+    }
+    let n = m.clusters.len().max(1) as f64;
+    let on = sim.t > w.start && sim.t <= w.stop.unwrap_or(f64::INFINITY) * (1.0 + 1e-12);
+    vec![if on { w.total_rate / n } else { 0.0 }; m.clusters.len()]
 }
 
 /// Names of the history columns after the per-cluster lengths: the matrix-flow volumes (scenes
@@ -214,6 +239,22 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
 /// probes.
 pub fn extra_columns(m: &Model) -> Vec<String> {
     let mut v = Vec::new();
+    if m.case.wellbore.is_some() {
+        for c in &m.clusters {
+            v.push(format!("rate_m3s_{}", c.name));
+        }
+        if m.clusters.len() > 1 {
+            for c in &m.clusters {
+                v.push(format!("aperture_m_{}", c.name));
+            }
+            for c in &m.clusters {
+                v.push(format!("net_pressure_pa_{}", c.name));
+            }
+        }
+        if m.wellbore.is_some() {
+            v.push("wellbore_pressure_pa".into());
+        }
+    }
     if m.poro.is_some() {
         v.extend(
             [
@@ -246,8 +287,18 @@ fn has_regions(m: &Model) -> bool {
 
 fn extra_values(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics) -> Vec<f64> {
     let m = &sim.model;
-    let share = m.inj_point.as_ref().map_or(1.0, |p| p.share);
+    let share = m.share();
     let mut v = Vec::new();
+    if m.case.wellbore.is_some() {
+        v.extend(cluster_rates(sim));
+        if m.clusters.len() > 1 {
+            v.extend(met.clusters.iter().map(|c| c.inlet_aperture_m));
+            v.extend(met.clusters.iter().map(|c| c.net_pressure_pa));
+        }
+        if let Some(wb) = &m.wellbore {
+            v.push(sim.x[wb.pw_var]);
+        }
+    }
     if m.poro.is_some() {
         v.extend([
             sim.matrix_volume() / share,
@@ -366,11 +417,7 @@ fn run_inner(
     }
     let out_dir: &Path = scratch.as_deref().unwrap_or(out_dir);
     let oerr = |e: crate::output::vtu::OutputError| RunError::Output(e.to_string());
-    let clusters: Vec<String> = if sim.model.inj_point.is_some() {
-        vec!["c1".into()]
-    } else {
-        Vec::new()
-    };
+    let clusters: Vec<String> = sim.model.clusters.iter().map(|c| c.name.clone()).collect();
     let history_path = out_dir.join("history.csv");
     let extra = extra_columns(&sim.model);
     let mut snapshots = Vec::new();
@@ -472,10 +519,20 @@ fn run_inner(
     let mut write_err: Option<RunError> = None;
     let mut failure: Option<String> = None;
     let mut last_checkpoint = sim.counters.steps;
+    let path_ends = path_end_nodes(&sim.model);
+    let mut run_warnings: Vec<String> = Vec::new();
     for &stop in &stops {
         let res = {
             let mut on_step = |s: &Simulation, rep: &StepReport| {
                 let met = fracture_metrics(&s.model, &s.x, &s.hist);
+                if run_warnings.is_empty() {
+                    if let Some(w) = reached_path_end(s, &path_ends) {
+                        if !opts.quiet {
+                            eprintln!("warning: {w}");
+                        }
+                        run_warnings.push(w);
+                    }
+                }
                 pz_max = pz_max.max(met.process_zone_elements);
                 stability.check(&s.x, &s.hist.t_wet, s.t);
                 if write_err.is_none() {
@@ -560,7 +617,7 @@ fn run_inner(
             eprintln!("debug: {line}");
         }
     }
-    let summary = build_summary(
+    let mut summary = build_summary(
         &sim,
         case_path,
         &snapshots,
@@ -569,6 +626,7 @@ fn run_inner(
         failure.clone(),
         wall.elapsed().as_secs_f64(),
     );
+    summary.warnings.extend(run_warnings);
     write_summary(out_dir, &summary)?;
     if let Some(d) = &scratch {
         let _ = std::fs::remove_dir_all(d);
@@ -588,6 +646,38 @@ fn run_inner(
         summary,
         out_dir: out_dir.to_path_buf(),
     })
+}
+
+/// Pressure nodes where a prescribed path ends inside the domain or on its boundary (one
+/// interface element), other than the injection points.
+fn path_end_nodes(m: &Model) -> Vec<usize> {
+    (0..m.padj.len())
+        .filter(|&i| {
+            m.padj[i].len() == 1
+                && m.mesh.interfaces.on_line(m.padj[i][0].1)
+                && m.clusters.iter().all(|c| c.pnode != i)
+        })
+        .collect()
+}
+
+/// A one-line warning when a fully broken element touches the end of its path: the fracture
+/// cannot grow there and is arrested by the mesh, not by the physics.
+fn reached_path_end(s: &Simulation, ends: &[usize]) -> Option<String> {
+    let m = &s.model;
+    for &i in ends {
+        let e = m.padj[i][0].1;
+        if crate::metrics::failure(&s.hist, e, m.geo.elems[e].npt)
+            != crate::metrics::Failure::Intact
+        {
+            let p = m.mesh.nodes[m.mesh.interfaces.pnode_base[i]];
+            let path = &m.mesh.interfaces.paths[m.mesh.interfaces.elements[e].path];
+            return Some(format!(
+                "t = {:.4e} s: the fracture reached the end of path '{path}' at ({:.3}, {:.3}) m and cannot grow further there; later results are those of a fracture the mesh arrests (lengthen the path)",
+                s.t, p[0], p[1]
+            ));
+        }
+    }
+    None
 }
 
 /// The run loop's part of a checkpoint.
@@ -638,7 +728,7 @@ fn build_summary(
     wall: f64,
 ) -> Summary {
     let m = &sim.model;
-    let share = m.inj_point.as_ref().map_or(1.0, |p| p.share);
+    let share = m.share();
     let final_metrics = fracture_metrics(m, &sim.x, &sim.hist);
     let median_dt = crate::metrics::median(sim.dts.clone()).unwrap_or(0.0);
     let mut timing = sim.timing.clone();
@@ -660,6 +750,7 @@ fn build_summary(
             u: m.dofs.count(Field::U),
             p_f: m.dofs.count(Field::Pf),
             p_m: m.dofs.count(Field::Pm),
+            wellbore: m.dofs.count(Field::Qc) + m.dofs.count(Field::Pw),
             total: m.dofs.n_dofs(),
             jacobian_nnz: sim.assembler.nnz(),
         },
@@ -780,7 +871,7 @@ fn figures(
         ));
         line_plot(&out.join("net_pressure.png"), &b)?;
     }
-    if has_regions(&sim.model) {
+    if has_regions(&sim.model) || sim.model.clusters.len() > 1 {
         fracture_geometry_outputs(out, sim)?;
     }
     Ok(())

@@ -19,7 +19,15 @@ use monofrac::model::Model;
 use monofrac::terms::{fd_jacobian_error, Ctx};
 
 fn model(order: usize, extra: &str, sets: &[&str]) -> Model {
-    let text = format!(
+    let text = model_text(order, extra);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/case.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = Case::from_str_with(&path, &text, &sets).expect("case");
+    Model::new(case).expect("model")
+}
+
+fn model_text(order: usize, extra: &str) -> String {
+    format!(
         r#"
 [mesh]
 file = "data/msh/rect_o1_v41.msh"
@@ -57,11 +65,7 @@ ux = 0
 uy = 0
 {extra}
 "#
-    );
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/case.toml");
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = Case::from_str_with(&path, &text, &sets).expect("case");
-    Model::new(case).expect("model")
+    )
 }
 
 /// A state visiting every interface branch: the plus face moves by `a(s)` normal and `b(s)`
@@ -143,8 +147,15 @@ fn rich_state(m: &Model) -> (Vec<f64>, monofrac::terms::History) {
         }
     }
     // matrix pore pressure (scenes with matrix flow)
-    for v in base + m.dofs.n_pnodes..m.dofs.n_vars() {
+    for v in base + m.dofs.n_pnodes..m.dofs.well_first() {
         x[v] = 4e6 * (1.0 + 0.3 * rnd());
+    }
+    // cluster rates of both signs about their mean, and the wellbore pressure
+    if let Some(wb) = &m.wellbore {
+        for &v in &wb.q_vars {
+            x[v] = m.scales.q * (0.3 + 2.0 * rnd());
+        }
+        x[wb.pw_var] = 5.5e6;
     }
     (x, hist)
 }
@@ -154,8 +165,23 @@ fn check(order: usize) {
 }
 
 fn check_with(order: usize, sets: &[&str]) {
-    let m = model(order, "", sets);
-    let (x, hist) = rich_state(&m);
+    check_model(order, &model(order, "", sets));
+}
+
+/// The model of [`model`] with `[wellbore]` keys from `sets` instead of its `[injection]`.
+fn model_without_injection(order: usize, sets: &[&str]) -> Model {
+    let text = model_text(order, "").replace(
+        "[injection]\npoint = \"inj\"\nrate = 1e-4\n",
+        "[wellbore]\nn_clusters = 1\ntotal_rate = 0\nheight = 1\n",
+    );
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/case.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = Case::from_str_with(&path, &text, &sets).expect("case");
+    Model::new(case).expect("model")
+}
+
+fn check_model(order: usize, m: &Model) {
+    let (x, hist) = rich_state(m);
     let x_old = m.x0.clone();
     let t_wet: Vec<f64> = hist
         .t_wet
@@ -226,6 +252,31 @@ fn check_with(order: usize, sets: &[&str]) {
             term.name()
         );
     }
+}
+
+/// The wellbore term (cluster rates and wellbore pressure in the Newton system) with
+/// perforation friction, beside every other term of a three-cluster scene: clusters at x = 0.75,
+/// 1, 1.25 m on the crack, rates of both signs (cross-flow after shut-in).
+#[test]
+fn wellbore_term_matches_finite_differences() {
+    let sets = [
+        "mesh.refine=2",
+        "wellbore.n_clusters=3",
+        "wellbore.cluster_spacing=0.25",
+        "wellbore.total_rate=1e-3",
+        "wellbore.height=10",
+        "wellbore.origin=[1.0, 0.5]",
+        "perforation.count=4",
+        "perforation.diameter=0.002",
+        // short notches, so the intact elastic branch is still visited between the clusters
+        "fracture.initial_length=0.02",
+    ];
+    let m = model_without_injection(1, &sets);
+    let wb = m.wellbore.as_ref().expect("a wellbore with a solved split");
+    assert_eq!(wb.q_vars.len(), 3);
+    // the friction matters at the test rates: Δp at Q_ref against the pressure scale
+    assert!(wb.perforation_drop(0, m.scales.q) > 1e-3 * m.scales.p);
+    check_model(1, &m);
 }
 
 #[test]

@@ -266,7 +266,7 @@ fn coupled_and_carter_leakoff_with_a_poroelastic_matrix() {
         sim.leaked_coupled
     );
     let m = &sim.model;
-    let ip = m.inj_point.as_ref().unwrap();
+    let ip = m.clusters.first().unwrap();
     let pf = sim.x[ip.var];
     let base_node = m.mesh.interfaces.pnode_base[ip.pnode];
     let pm = sim.x[m.pm_var_of_node[base_node]];

@@ -46,6 +46,11 @@ pub struct Case {
     #[serde(default)]
     pub fluid: Fluid,
     pub injection: Option<Injection>,
+    /// Several perforation clusters on one wellbore (instead of `[injection]`).
+    pub wellbore: Option<Wellbore>,
+    /// Perforation friction of each cluster (`wellbore.split = "friction"`); absent:
+    /// frictionless perforations.
+    pub perforation: Option<Perforation>,
     #[serde(default)]
     pub cohesive: Cohesive,
     #[serde(default)]
@@ -280,6 +285,80 @@ pub struct Injection {
     #[serde(default)]
     pub start: f64,
     pub stop: Option<f64>,
+}
+
+/// How the wellbore's pump rate is split among its clusters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Split {
+    /// A common wellbore pressure p_w and each cluster's rate Q_c are unknowns of the Newton
+    /// system: p_w − p_f(c) = Δp_perf(Q_c) at every cluster and Σ Q_c = the pump rate.
+    #[default]
+    Friction,
+    /// Every cluster receives total_rate / n_clusters, whatever its fracture's resistance.
+    Equal,
+}
+
+/// A horizontal wellbore with `n_clusters` perforation clusters, `cluster_spacing` apart along
+/// the wellbore (direction `azimuth_deg` from x), centred on `origin`. Cluster c1 is the first
+/// in the wellbore direction. Each cluster must be a node of a fracture path.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wellbore {
+    /// Number of clusters (1…50).
+    pub n_clusters: usize,
+    /// Distance between neighbouring clusters (m).
+    #[serde(default)]
+    pub cluster_spacing: f64,
+    /// Pump rate into the whole wellbore (m³/s).
+    pub total_rate: f64,
+    /// Fracture height (m): the 2D rates are total_rate / height (m²/s).
+    pub height: f64,
+    /// `"friction"` (default: rates from a common wellbore pressure and perforation friction)
+    /// or `"equal"` (the pump rate split equally, as in the paper).
+    #[serde(default)]
+    pub split: Split,
+    /// Middle of the cluster row (m).
+    #[serde(default)]
+    pub origin: [f64; 2],
+    /// Direction of the wellbore, counter-clockwise from x (degrees).
+    #[serde(default)]
+    pub azimuth_deg: f64,
+    /// Fraction of each cluster's rate that enters the modelled domain: 0.5 for a half model cut
+    /// along the wellbore axis.
+    #[serde(default = "d_one")]
+    pub share: f64,
+    /// Time at which pumping starts and stops (s).
+    #[serde(default)]
+    pub start: f64,
+    pub stop: Option<f64>,
+}
+
+/// Perforations of each cluster: Δp = ρ Q_c² / (2 C_d² n_perf² A_perf²), Q_c in m³/s and
+/// A_perf = π d² / 4.
+#[derive(Clone, Debug, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Perforation {
+    /// Perforations per cluster n_perf.
+    pub count: usize,
+    /// Perforation diameter d (m).
+    pub diameter: f64,
+    /// Discharge coefficient C_d (−), default 0.8 (eroded perforations ≈ 0.9, sharp ≈ 0.6).
+    #[serde(default = "d_cd")]
+    pub discharge_coefficient: f64,
+}
+fn d_cd() -> f64 {
+    0.8
+}
+
+impl Perforation {
+    /// Coefficient a of Δp = a Q |Q| with Q the 2D rate (m²/s) of a cluster of a fracture
+    /// `height` m high, fluid density `rho` (Pa s²/m⁴).
+    pub fn friction_coefficient(&self, rho: f64, height: f64) -> f64 {
+        let area = std::f64::consts::PI * self.diameter * self.diameter / 4.0;
+        let n = self.count as f64;
+        rho * height * height / (2.0 * self.discharge_coefficient.powi(2) * n * n * area * area)
+    }
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
@@ -710,6 +789,65 @@ impl Case {
         }
     }
 
+    /// Whether fluid is pumped (`[injection]` or `[wellbore]`).
+    pub fn pumped(&self) -> bool {
+        self.injection.is_some() || self.wellbore.is_some()
+    }
+
+    /// Ranges of `[wellbore]` and `[perforation]`.
+    fn validate_wellbore(&self, c: &mut Checker) {
+        if let Some(w) = &self.wellbore {
+            if self.injection.is_some() {
+                c.errors.push("[injection] and [wellbore] are both given: a scene pumps through one point ([injection]) or through the clusters of a wellbore ([wellbore]), not both".into());
+            }
+            c.range("wellbore.n_clusters", w.n_clusters as f64, 1.0, 50.0, true);
+            if w.n_clusters > 1 {
+                c.pos("wellbore.cluster_spacing", w.cluster_spacing);
+            } else {
+                c.nonneg("wellbore.cluster_spacing", w.cluster_spacing);
+            }
+            c.nonneg("wellbore.total_rate", w.total_rate);
+            c.pos("wellbore.height", w.height);
+            c.finite("wellbore.origin[0]", w.origin[0]);
+            c.finite("wellbore.origin[1]", w.origin[1]);
+            c.finite("wellbore.azimuth_deg", w.azimuth_deg);
+            c.range("wellbore.share", w.share, 0.0, 1.0, false);
+            if w.share <= 0.0 {
+                c.fail("wellbore.share", w.share, "must be in (0, 1]");
+            }
+            c.nonneg("wellbore.start", w.start);
+            if let Some(s) = w.stop {
+                if !(s > w.start) {
+                    c.fail("wellbore.stop", s, "must be after wellbore.start");
+                }
+            }
+            if self.perforation.is_some() && w.split == Split::Equal {
+                c.errors.push("[perforation] with wellbore.split = \"equal\": an equal split ignores perforation friction (use split = \"friction\", or drop [perforation])".into());
+            }
+        } else if self.perforation.is_some() {
+            c.errors
+                .push("[perforation] needs a [wellbore] (the clusters it belongs to)".into());
+        }
+        if let Some(p) = &self.perforation {
+            c.range("perforation.count", p.count as f64, 1.0, 1000.0, true);
+            c.pos("perforation.diameter", p.diameter);
+            c.range(
+                "perforation.discharge_coefficient",
+                p.discharge_coefficient,
+                0.0,
+                1.0,
+                false,
+            );
+            if p.discharge_coefficient <= 0.0 {
+                c.fail(
+                    "perforation.discharge_coefficient",
+                    p.discharge_coefficient,
+                    "must be in (0, 1]",
+                );
+            }
+        }
+    }
+
     /// Range checks of every key, with the key named in the message.
     pub fn validate(&self) -> Result<(), String> {
         let mut c = Checker::default();
@@ -743,6 +881,7 @@ impl Case {
                 }
             }
         }
+        self.validate_wellbore(&mut c);
         let co = &self.cohesive;
         if let Some(v) = co.tensile_strength {
             c.pos("cohesive.tensile_strength", v);

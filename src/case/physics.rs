@@ -24,15 +24,24 @@ pub fn expand(case: &Case) -> Physics {
     if fractures {
         terms.push("cohesive");
     }
-    if fractures && case.injection.is_some() {
+    if fractures && case.pumped() {
         fields.push(Field::Pf);
         terms.extend([
             "fracture_pressure",
             "fracture_storage",
             "fracture_flow",
-            "injection",
             "dry_pressure",
         ]);
+        // a wellbore whose rates are unknowns feeds its clusters through the wellbore term
+        let wellbore_unknowns = case
+            .wellbore
+            .as_ref()
+            .is_some_and(|w| w.split == super::Split::Friction);
+        terms.push(if wellbore_unknowns {
+            "wellbore"
+        } else {
+            "injection"
+        });
         if case.leakoff.model == LeakoffModel::Carter {
             terms.push("carter_leakoff");
         }
@@ -43,7 +52,7 @@ pub fn expand(case: &Case) -> Physics {
         if case.bc.iter().any(|b| b.inflow.is_some()) {
             terms.push("matrix_inflow");
         }
-        if fractures && case.injection.is_some() && case.leakoff.model == LeakoffModel::Coupled {
+        if fractures && case.pumped() && case.leakoff.model == LeakoffModel::Coupled {
             terms.push("coupled_leakoff");
         }
     }

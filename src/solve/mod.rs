@@ -268,12 +268,10 @@ impl Simulation {
             .dofs
             .dof_field
             .iter()
-            .map(|f| {
-                if *f == Field::U {
-                    model.scales.u
-                } else {
-                    model.scales.p
-                }
+            .map(|f| match f {
+                Field::U => model.scales.u,
+                Field::Qc => model.scales.q,
+                Field::Pf | Field::Pm | Field::Pw => model.scales.p,
             })
             .collect();
         let x = model.x0.clone();
@@ -489,7 +487,7 @@ impl Simulation {
         for (d, f) in self.model.dofs.dof_field.iter().enumerate() {
             match f {
                 Field::U => ru = ru.max(r[d].abs()),
-                Field::Pf => rp += r[d].abs(),
+                Field::Pf | Field::Qc | Field::Pw => rp += r[d].abs(),
                 Field::Pm => rm += r[d].abs(),
             }
         }
@@ -510,7 +508,7 @@ impl Simulation {
             .map(|(d, f)| {
                 let v = match f {
                     Field::U => r[d] / sc.force,
-                    Field::Pf => r[d] / sc.q,
+                    Field::Pf | Field::Qc | Field::Pw => r[d] / sc.q,
                     Field::Pm => r[d] / sc.q_m,
                 };
                 v * v
@@ -682,7 +680,9 @@ impl Simulation {
             floor_m = 0.0;
             for (i, f) in self.model.dofs.dof_field.iter().enumerate() {
                 match f {
-                    Field::Pf => floor_p += 64.0 * f64::EPSILON * self.row_scale[i],
+                    Field::Pf | Field::Qc | Field::Pw => {
+                        floor_p += 64.0 * f64::EPSILON * self.row_scale[i]
+                    }
                     Field::Pm => floor_m += 64.0 * f64::EPSILON * self.row_scale[i],
                     Field::U => {}
                 }
@@ -972,6 +972,9 @@ impl Simulation {
         }
         if let Some(inj) = &self.model.injection {
             self.injected += inj.volume(self.t, t_new);
+        }
+        if let Some(wb) = &self.model.wellbore {
+            self.injected += wb.step_volume(&x, dt);
         }
         if let Some(law) = self.model.law {
             let geo = &self.model.geo;

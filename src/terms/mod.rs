@@ -13,7 +13,8 @@
 //! | fluid pressure on crack faces | u | p_f | [`frac_pressure`] |
 //! | fluid storage in the fracture | p_f | u, p_f | [`frac_storage`] |
 //! | cubic-law fracture flow | p_f | u, p_f | [`frac_flow`] |
-//! | point injection | p_f | — | [`injection`] |
+//! | point injection (one point, or clusters with an equal split) | p_f | — | [`injection`] |
+//! | wellbore: cluster rates from a common pressure and perforation friction | p_f, Q_c, p_w | Q_c, p_f, p_w | [`wellbore`] |
 //! | Carter leak-off | p_f | — | [`leakoff`] |
 //! | pressure nodes not connected to an injection point | p_f | p_f | [`dry_pressure`] |
 //! | Biot coupling (pore pressure in the stress, volume change in the mass) | u, p_m | p_m, u | [`poro`] |
@@ -32,6 +33,7 @@ pub mod leakoff;
 pub mod poro;
 pub mod stress_div;
 pub mod traction;
+pub mod wellbore;
 
 pub use geometry::{IfaceGeom, InterfaceGeometry};
 

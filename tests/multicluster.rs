@@ -1,0 +1,179 @@
+//! Several perforation clusters on one wellbore (issue #6): the split of the pump rate (equal,
+//! or solved from a common wellbore pressure with perforation friction), the stress shadow that
+//! suppresses the middle fracture, and the trend of the paper's cluster-spacing study, on the
+//! coarse version of `cases/multicluster.toml` (meshes/multicluster_coarse.msh: h = 2 m on the
+//! paths, 40 m long) over the first 20 s.
+
+use std::path::{Path, PathBuf};
+
+use monofrac::run::{run_case, RunOptions, RunResult};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn run(name: &str, extra: &[&str]) -> (RunResult, PathBuf) {
+    let out = std::env::temp_dir().join(format!("monofrac-mc-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let mut sets: Vec<String> = [
+        "mesh.file=../meshes/multicluster_coarse.msh",
+        "time.end=20",
+        "time.output_times=[10.0, 20.0]",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    sets.extend(extra.iter().map(|s| s.to_string()));
+    let opts = RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let r = run_case(&root().join("cases/multicluster.toml"), &sets, &out, &opts)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    (r, out)
+}
+
+/// Columns of history.csv by name.
+fn history(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (head, rows)
+}
+
+fn lengths(r: &RunResult) -> Vec<f64> {
+    r.summary
+        .final_metrics
+        .clusters
+        .iter()
+        .map(|c| c.length_m)
+        .collect()
+}
+
+/// The paper's split: every cluster gets a third of the pump rate; the middle fracture, in the
+/// stress shadow of both neighbours, grows shorter and wider than the outer two, which stay
+/// mirror images of each other (the mesh is symmetric about x = 0 up to the mesher's
+/// round-off: equal to one element). Mass balance to 1e-8 (issue #6, item 2).
+#[test]
+fn equal_split_suppresses_the_middle_fracture() {
+    let (r, dir) = run("equal", &["wellbore.split=equal"]);
+    let l = lengths(&r);
+    assert_eq!(l.len(), 3);
+    let h = 2.0; // element size on the paths (m), both wings: 2 elements of the whole length
+    assert!(l[1] < 0.8 * l[0].min(l[2]), "lengths {l:?}");
+    assert!((l[0] - l[2]).abs() <= 2.0 * h + 1e-9, "outer lengths {l:?}");
+    let c = &r.summary.final_metrics.clusters;
+    assert!(c[1].inlet_aperture_m > c[0].inlet_aperture_m, "{c:?}");
+    assert!(r.summary.mass_balance_error < 1e-8);
+    let (head, rows) = history(&dir);
+    let col = |n: &str| {
+        head.iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("{n}"))
+    };
+    for row in rows.iter().skip(1) {
+        for k in ["rate_m3s_c1", "rate_m3s_c2", "rate_m3s_c3"] {
+            assert!(
+                (row[col(k)] - 0.1 / 3.0).abs() < 1e-12,
+                "{k}: {}",
+                row[col(k)]
+            );
+        }
+    }
+    // the history's per-cluster lengths are those of the summary
+    let last = rows.last().unwrap();
+    assert!((last[col("length_m_c2")] - l[1]).abs() < 1e-9);
+}
+
+/// A common wellbore pressure, solved with the fractures: the cluster rates sum to the pump rate
+/// at every step, each cluster's perforation drop closes p_w − p_f = ρ Q_3D²/(2 C_d² n² A²),
+/// and limited entry (8 perforations of 1 cm: Δp ≈ 2 MPa at a third of the rate) evens the
+/// clusters out compared with frictionless perforations, where the first fracture to break
+/// down takes most of the fluid.
+#[test]
+fn friction_split_sums_the_pump_rate_and_limited_entry_evens_the_clusters() {
+    let (free, dir_free) = run("frictionless", &["wellbore.split=friction"]);
+    let (le, dir) = run(
+        "limited",
+        &[
+            "wellbore.split=friction",
+            "perforation.count=8",
+            "perforation.diameter=0.01",
+        ],
+    );
+    for (r, d) in [(&free, &dir_free), (&le, &dir)] {
+        assert!(r.summary.mass_balance_error < 1e-8);
+        let (head, rows) = history(d);
+        let col = |n: &str| {
+            head.iter()
+                .position(|h| h == n)
+                .unwrap_or_else(|| panic!("{n}"))
+        };
+        for row in rows.iter().skip(1) {
+            let q: f64 = ["rate_m3s_c1", "rate_m3s_c2", "rate_m3s_c3"]
+                .iter()
+                .map(|k| row[col(k)])
+                .sum();
+            // the wellbore row converges with the p_f rows: to the solver tolerance of Q_ref
+            assert!((q - 0.1).abs() < 1e-6 * 0.1, "sum of rates {q}");
+        }
+    }
+    // the perforation drop at the last state
+    let (head, rows) = history(&dir);
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let last = rows.last().unwrap();
+    let area = std::f64::consts::PI * 0.01f64.powi(2) / 4.0;
+    for c in 1..=3 {
+        let q = last[col(&format!("rate_m3s_c{c}"))];
+        let dp = 1000.0 * q * q.abs() / (2.0 * 0.8f64.powi(2) * 64.0 * area * area);
+        let pf = last[col(&format!("net_pressure_pa_c{c}"))] + 10e6;
+        let pw = last[col("wellbore_pressure_pa")];
+        assert!(
+            (pw - pf - dp).abs() < 1e-4 * dp.max(1e5),
+            "cluster c{c}: p_w − p_f = {} against Δp = {dp}",
+            pw - pf
+        );
+    }
+    let spread = |r: &RunResult| {
+        let l = lengths(r);
+        let max = l.iter().cloned().fold(0.0, f64::max);
+        let min = l.iter().cloned().fold(f64::INFINITY, f64::min);
+        (max - min) / max
+    };
+    assert!(
+        spread(&le) < spread(&free),
+        "limited entry {:?} against frictionless {:?}",
+        lengths(&le),
+        lengths(&free)
+    );
+}
+
+/// The paper's cluster-spacing study (Table 3): the closer the clusters, the more the middle
+/// fracture is suppressed; its share of the total length grows with the spacing.
+#[test]
+fn the_middle_share_grows_with_the_cluster_spacing() {
+    let share = |s: &str| {
+        let (r, _) = run(
+            &format!("spacing-{s}"),
+            &[
+                "wellbore.split=equal",
+                &format!("wellbore.cluster_spacing={s}"),
+            ],
+        );
+        let l = lengths(&r);
+        l[1] / l.iter().sum::<f64>()
+    };
+    let shares: Vec<f64> = ["5", "10", "20"].iter().map(|s| share(s)).collect();
+    assert!(
+        shares.windows(2).all(|w| w[1] > w[0]),
+        "middle shares at 5, 10, 20 m: {shares:?}"
+    );
+}
