@@ -96,8 +96,16 @@ enum Cmd {
         case: PathBuf,
         /// A key and its values, `--vary stress.shmax_compressive=12e6,16e6,20e6`; repeat for a
         /// Cartesian product.
-        #[arg(long, value_name = "KEY=V1,V2,...", required = true)]
+        #[arg(long, value_name = "KEY=V1,V2,...")]
         vary: Vec<monofrac::sweep::Vary>,
+        /// A TOML file of named combinations (`[[schedule]]` with `name` and a `set` table of
+        /// keys), one point each; with --vary, every entry times the grid.
+        #[arg(long, value_name = "FILE")]
+        schedule: Option<PathBuf>,
+        /// Run every point again, even those an earlier sweep into the same folder finished
+        /// (by default such points are reused: an interrupted sweep resumes).
+        #[arg(long)]
+        fresh: bool,
         /// Overrides applied to every point, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -213,6 +221,8 @@ fn main() -> ExitCode {
         Cmd::Sweep {
             case,
             vary,
+            schedule,
+            fresh,
             sets,
             out,
             no_fields,
@@ -225,7 +235,12 @@ fn main() -> ExitCode {
                 no_fields,
                 ..Default::default()
             };
-            monofrac::sweep::sweep_command(&case, &vary, &sets, &out, &opts, jobs)
+            let spec = monofrac::sweep::SweepSpec {
+                vary,
+                schedule,
+                fresh,
+            };
+            monofrac::sweep::sweep_command(&case, &spec, &sets, &out, &opts, jobs)
         }
     };
     let root = monofrac::linalg::is_root();

@@ -63,6 +63,117 @@ impl std::str::FromStr for Vary {
     }
 }
 
+/// One named combination of a `--schedule` file.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScheduleEntry {
+    /// The point's name: its folder and its row label.
+    pub name: String,
+    /// Case keys (dotted paths, as `--set`) and their values.
+    pub set: toml::Table,
+}
+
+#[derive(Debug, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScheduleFile {
+    schedule: Vec<ScheduleEntry>,
+}
+
+/// Reads a schedule file: `[[schedule]]` tables with a `name` and a `set` table of dotted keys,
+/// e.g. `set = { "wellbore.cluster_spacing" = 10, "fluid.viscosity" = 1e-3 }`.
+///
+/// # Errors
+/// A one-line message naming the file (and the TOML line), an empty schedule, a repeated name or
+/// one that is not a plain folder name.
+pub fn read_schedule(path: &Path) -> Result<Vec<ScheduleEntry>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
+    let f: ScheduleFile = toml::from_str(&text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|sp| text[..sp.start.min(text.len())].matches('\n').count() + 1);
+        let msg = e.message().trim().replace('\n', " ");
+        match line {
+            Some(l) => format!("{}: line {l}: {msg}", path.display()),
+            None => format!("{}: {msg}", path.display()),
+        }
+    })?;
+    if f.schedule.is_empty() {
+        return Err(format!("{}: no [[schedule]] entries", path.display()));
+    }
+    for (i, e) in f.schedule.iter().enumerate() {
+        if e.name.is_empty()
+            || e.name
+                .chars()
+                .any(|c| !(c.is_ascii_alphanumeric() || "._+-".contains(c)))
+        {
+            return Err(format!(
+                "{}: schedule[{i}].name = \"{}\": use letters, digits and . _ + - only (it names a folder)",
+                path.display(),
+                e.name
+            ));
+        }
+        if f.schedule[..i].iter().any(|o| o.name == e.name) {
+            return Err(format!(
+                "{}: schedule[{i}].name = \"{}\" repeats an earlier entry",
+                path.display(),
+                e.name
+            ));
+        }
+    }
+    Ok(f.schedule)
+}
+
+/// One point of a sweep: its folder name and its `(key, value)` overrides.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    pub name: String,
+    pub cells: Vec<(String, String)>,
+}
+
+/// The points of a sweep: every schedule entry (or one empty entry) times the Cartesian product
+/// of the `--vary` values.
+pub fn sweep_points(schedule: &[ScheduleEntry], vary: &[Vary]) -> Vec<Point> {
+    let grid = points(vary);
+    // (name, overrides) of each schedule entry; one unnamed, empty entry without a schedule
+    type Entry = (Option<String>, Vec<(String, String)>);
+    let base: Vec<Entry> = if schedule.is_empty() {
+        vec![(None, Vec::new())]
+    } else {
+        schedule
+            .iter()
+            .map(|e| {
+                let cells = e
+                    .set
+                    .iter()
+                    .map(|(k, v)| {
+                        let v = match v {
+                            toml::Value::String(s) => s.clone(),
+                            other => other.to_string(),
+                        };
+                        (k.clone(), v)
+                    })
+                    .collect();
+                (Some(e.name.clone()), cells)
+            })
+            .collect()
+    };
+    let mut out = Vec::new();
+    for (name, cells) in &base {
+        for g in &grid {
+            let mut c = cells.clone();
+            c.extend(g.iter().cloned());
+            let name = match (name, g.is_empty()) {
+                (Some(n), true) => n.clone(),
+                (Some(n), false) => format!("{n},{}", point_dir(g)),
+                (None, _) => point_dir(g),
+            };
+            out.push(Point { name, cells: c });
+        }
+    }
+    out
+}
+
 /// The points of the study: the Cartesian product of the varied values, as `(key, value)`
 /// lists in the order the keys were given (the last key varies fastest).
 pub fn points(vary: &[Vary]) -> Vec<Vec<(String, String)>> {
@@ -122,17 +233,51 @@ const COLUMNS: [(&str, &str); 16] = [
 ];
 
 /// One point's row: the values of [`COLUMNS`] read from its `summary.json` (empty where the
-/// run wrote none, e.g. it failed before its first step).
-fn row(dir: &Path) -> Vec<String> {
+/// run wrote none, e.g. it failed before its first step), then the whole-fracture length of
+/// each of `clusters` and the middle cluster's share of their sum (odd cluster counts).
+fn row(dir: &Path, clusters: &[String]) -> Vec<String> {
     let v: Option<serde_json::Value> = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|s| serde_json::from_str(&s).ok());
+    let mut r = fixed_columns(v.as_ref());
+    if clusters.is_empty() {
+        return r;
+    }
+    let lengths: Vec<Option<f64>> = clusters
+        .iter()
+        .map(|c| {
+            v.as_ref()?
+                .get("final_metrics")?
+                .get("clusters")?
+                .as_array()?
+                .iter()
+                .find(|x| x.get("name").and_then(|n| n.as_str()) == Some(c))?
+                .get("length_m")?
+                .as_f64()
+        })
+        .collect();
+    r.extend(
+        lengths
+            .iter()
+            .map(|l| l.map_or(String::new(), |l| format!("{l:.6e}"))),
+    );
+    let present: Vec<f64> = lengths.iter().flatten().copied().collect();
+    let total: f64 = present.iter().sum();
+    r.push(
+        if present.len() % 2 == 1 && present.len() == lengths.len() && total > 0.0 {
+            format!("{:.6e}", present[present.len() / 2] / total)
+        } else {
+            String::new()
+        },
+    );
+    r
+}
+
+fn fixed_columns(v: Option<&serde_json::Value>) -> Vec<String> {
     COLUMNS
         .iter()
         .map(|(_, path)| {
-            let x = v
-                .as_ref()
-                .and_then(|v| path.split('.').try_fold(v, |v, k| v.get(k)));
+            let x = v.and_then(|v| path.split('.').try_fold(v, |v, k| v.get(k)));
             match x {
                 Some(serde_json::Value::String(s)) => s.clone(),
                 Some(serde_json::Value::Number(n)) => match n.as_f64() {
@@ -181,30 +326,96 @@ pub fn read_geometry(path: &Path) -> Option<(Vec<GeometrySegment>, Option<[f64; 
 /// A finished point: its table row and whether it failed.
 type Finished = (Vec<String>, bool);
 
-/// `monofrac sweep`: `jobs` points run at once (each run is single-threaded).
+/// The record of what a point ran (`sweep_point.json` in its folder): a later sweep with the
+/// same record and a `summary.json` beside it reuses the point instead of running it again.
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct PointRecord {
+    case: String,
+    /// FNV-1a hash of the case file and its mesh file (hex).
+    inputs_hash: String,
+    sets: Vec<String>,
+}
+
+/// FNV-1a (64 bit) over the case file's and the mesh file's bytes: a change of either makes a
+/// finished point stale. Written here: one hash does not justify a crate.
+fn inputs_hash(case: &Path, mesh: &Path) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for p in [case, mesh] {
+        for b in std::fs::read(p).unwrap_or_default() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        h ^= 0xff;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Whether `dir` holds a finished run of exactly `rec` (its record matches and it wrote its
+/// summary, completed or failed).
+fn finished_earlier(dir: &Path, rec: &PointRecord) -> bool {
+    let same = std::fs::read_to_string(dir.join("sweep_point.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
+        .is_some_and(|r| r == *rec);
+    same && dir.join("summary.json").exists()
+}
+
+/// What to sweep: the `--vary` keys, a `--schedule` file, whether to rerun finished points.
+#[derive(Clone, Debug, Default)]
+pub struct SweepSpec {
+    pub vary: Vec<Vary>,
+    pub schedule: Option<PathBuf>,
+    /// Run every point again, even those a previous sweep into the same folder finished.
+    pub fresh: bool,
+}
+
+/// `monofrac sweep`: `jobs` points run at once (each run is single-threaded). A point whose
+/// folder holds a finished run of the same case, mesh and overrides is not run again (an
+/// interrupted sweep resumes where it stopped) unless `spec.fresh`.
 pub fn sweep_command(
     case: &Path,
-    vary: &[Vary],
+    spec: &SweepSpec,
     sets: &[String],
     out: &Path,
     opts: &RunOptions,
     jobs: usize,
 ) -> Result<(), (i32, String)> {
-    if vary.is_empty() {
-        return Err((2, "sweep: give at least one --vary KEY=v1,v2,...".into()));
+    let vary = &spec.vary;
+    let schedule = match &spec.schedule {
+        Some(p) => read_schedule(p).map_err(|e| (2, e))?,
+        None => Vec::new(),
+    };
+    if vary.is_empty() && schedule.is_empty() {
+        return Err((
+            2,
+            "sweep: give at least one --vary KEY=v1,v2,... or a --schedule FILE".into(),
+        ));
     }
     if jobs == 0 {
         return Err((2, "sweep: --jobs must be at least 1".into()));
     }
-    let pts = points(vary);
+    let pts = sweep_points(&schedule, vary);
     // validate every point before running any
-    let point_sets = |p: &[(String, String)]| -> Vec<String> {
+    let point_sets = |p: &Point| -> Vec<String> {
         let mut s = sets.to_vec();
-        s.extend(p.iter().map(|(k, v)| format!("{k}={v}")));
+        s.extend(p.cells.iter().map(|(k, v)| format!("{k}={v}")));
         s
     };
+    let mut records = Vec::new();
+    let mut n_clusters = 0;
     for p in &pts {
-        let c = Case::load(case, &point_sets(p)).map_err(|e| (2, e.to_string()))?;
+        let c = Case::load(case, &point_sets(p)).map_err(|e| {
+            let e = e.to_string();
+            (
+                2,
+                if schedule.is_empty() {
+                    e
+                } else {
+                    format!("{e} (point {})", p.name)
+                },
+            )
+        })?;
         if jobs > 1 && c.linear_solver.backend() != "faer" {
             return Err((
                 2,
@@ -215,12 +426,55 @@ pub fn sweep_command(
                 ),
             ));
         }
+        n_clusters = n_clusters.max(c.wellbore.as_ref().map_or(0, |w| w.n_clusters));
+        records.push(PointRecord {
+            case: case.display().to_string(),
+            inputs_hash: inputs_hash(case, &c.mesh.file),
+            sets: point_sets(p),
+        });
     }
     let io = |e: std::io::Error| (4, format!("{}: {e}", out.display()));
     std::fs::create_dir_all(out).map_err(io)?;
-    let mut header: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
+    // the key columns: the schedule's name, then every key a point sets, in order of appearance
+    let mut keys: Vec<String> = Vec::new();
+    for p in &pts {
+        for (k, _) in &p.cells {
+            if !keys.contains(k) {
+                keys.push(k.clone());
+            }
+        }
+    }
+    let mut header: Vec<String> = Vec::new();
+    if !schedule.is_empty() {
+        header.push("schedule".into());
+    }
+    header.extend(keys.iter().cloned());
+    let nk = header.len();
     header.extend(COLUMNS.iter().map(|(h, _)| h.to_string()));
-    let dirs: Vec<PathBuf> = pts.iter().map(|p| out.join(point_dir(p))).collect();
+    let clusters: Vec<String> = if n_clusters > 1 {
+        (1..=n_clusters).map(|c| format!("c{c}")).collect()
+    } else {
+        Vec::new()
+    };
+    header.extend(clusters.iter().map(|c| format!("length_m_{c}")));
+    if n_clusters > 1 {
+        header.push("middle_share".into());
+    }
+    let key_cells = |p: &Point| -> Vec<String> {
+        let mut r = Vec::new();
+        if !schedule.is_empty() {
+            r.push(p.name.split(',').next().unwrap_or("").to_string());
+        }
+        r.extend(keys.iter().map(|k| {
+            p.cells
+                .iter()
+                .rev()
+                .find(|(kk, _)| kk == k)
+                .map_or(String::new(), |(_, v)| v.clone())
+        }));
+        r
+    };
+    let dirs: Vec<PathBuf> = pts.iter().map(|p| out.join(&p.name)).collect();
     // per point: its row once it finished, and whether it failed
     let done: std::sync::Mutex<Vec<Option<Finished>>> =
         std::sync::Mutex::new(vec![None; pts.len()]);
@@ -235,30 +489,43 @@ pub fn sweep_command(
                 if i >= n {
                     break;
                 }
-                let (p, dir) = (&pts[i], &dirs[i]);
-                let name = point_dir(p);
-                println!(
-                    "sweep [{}/{n}] {name} (elapsed {:.0} s)",
-                    i + 1,
-                    wall.elapsed().as_secs_f64()
-                );
-                // a stale summary from an earlier sweep must not stand in for this run's
-                let _ = std::fs::remove_file(dir.join("summary.json"));
-                let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
-                let failed = match run_case(case, &point_sets(p), dir, opts) {
-                    Ok(_) => false,
-                    Err(e) => {
-                        println!("sweep [{}/{n}] {name}: {e}", i + 1);
-                        true
+                let (p, dir, rec) = (&pts[i], &dirs[i], &records[i]);
+                let name = &p.name;
+                let failed = if !spec.fresh && finished_earlier(dir, rec) {
+                    println!(
+                        "sweep [{}/{n}] {name}: finished earlier, not run again",
+                        i + 1
+                    );
+                    row_status(dir) != "completed"
+                } else {
+                    println!(
+                        "sweep [{}/{n}] {name} (elapsed {:.0} s)",
+                        i + 1,
+                        wall.elapsed().as_secs_f64()
+                    );
+                    // a stale summary from an earlier sweep must not stand in for this run's
+                    let _ = std::fs::remove_file(dir.join("summary.json"));
+                    let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
+                    let _ = std::fs::create_dir_all(dir);
+                    let _ = std::fs::write(
+                        dir.join("sweep_point.json"),
+                        serde_json::to_string_pretty(rec).unwrap_or_default(),
+                    );
+                    match run_case(case, &rec.sets, dir, opts) {
+                        Ok(_) => false,
+                        Err(e) => {
+                            println!("sweep [{}/{n}] {name}: {e}", i + 1);
+                            true
+                        }
                     }
                 };
-                let mut r: Vec<String> = p.iter().map(|(_, v)| v.clone()).collect();
-                r.extend(row(dir));
+                let mut r = key_cells(p);
+                r.extend(row(dir, &clusters));
                 let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
                 d[i] = Some((r, failed));
                 // the table so far, so an interrupted sweep keeps what it computed
                 let rows: Vec<Vec<String>> = d.iter().flatten().map(|(r, _)| r.clone()).collect();
-                if let Err(e) = write_tables(out, &header, &rows) {
+                if let Err(e) = write_tables(out, &header, nk, &rows) {
                     *write_err.lock().unwrap_or_else(|e| e.into_inner()) = Some(io(e));
                 }
             });
@@ -273,11 +540,16 @@ pub fn sweep_command(
         .iter()
         .zip(&pts)
         .filter(|(d, _)| d.as_ref().is_some_and(|(_, f)| *f))
-        .map(|(_, p)| point_dir(p))
+        .map(|(_, p)| p.name.clone())
         .collect();
-    let md = write_tables(out, &header, &rows).map_err(io)?;
+    let md = write_tables(out, &header, nk, &rows).map_err(io)?;
     println!("{md}");
-    figures(out, vary, &pts, &dirs, &rows).map_err(|e| (4, e))?;
+    let single_key = if schedule.is_empty() && vary.len() == 1 {
+        Some(&vary[0])
+    } else {
+        None
+    };
+    figures(out, single_key, &pts, &dirs, &rows, nk).map_err(|e| (4, e))?;
     println!("written: {}", out.join("sweep.csv").display());
     if failed.is_empty() {
         Ok(())
@@ -295,8 +567,22 @@ pub fn sweep_command(
     }
 }
 
+/// The `status` of a run folder's summary.
+fn row_status(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|s| serde_json::from_str::<serde_json::Value>(&s).ok())
+        .and_then(|v| v.get("status").and_then(|s| s.as_str()).map(String::from))
+        .unwrap_or_default()
+}
+
 /// Writes `sweep.csv` and `sweep.md`; returns the Markdown table.
-fn write_tables(out: &Path, header: &[String], rows: &[Vec<String>]) -> std::io::Result<String> {
+fn write_tables(
+    out: &Path,
+    header: &[String],
+    nk: usize,
+    rows: &[Vec<String>],
+) -> std::io::Result<String> {
     let mut csv = header.join(",") + "\n";
     for r in rows {
         csv += &(r
@@ -315,7 +601,6 @@ fn write_tables(out: &Path, header: &[String], rows: &[Vec<String>]) -> std::io:
     std::fs::write(out.join("sweep.csv"), csv)?;
     let mut md = format!("| {} |\n", header.join(" | "));
     md += &format!("|{}\n", "---|".repeat(header.len()));
-    let nk = header.len() - COLUMNS.len();
     for r in rows {
         let cells: Vec<String> = r
             .iter()
@@ -339,10 +624,11 @@ fn write_tables(out: &Path, header: &[String], rows: &[Vec<String>]) -> std::io:
 
 fn figures(
     out: &Path,
-    vary: &[Vary],
-    pts: &[Vec<(String, String)>],
+    single_key: Option<&Vary>,
+    pts: &[Point],
     dirs: &[PathBuf],
     rows: &[Vec<String>],
+    nk: usize,
 ) -> Result<(), String> {
     // fracture geometries side by side, one frame for all
     let mut panels = Vec::new();
@@ -360,11 +646,15 @@ fn figures(
                     ],
                 });
             }
-            let label = p
-                .iter()
-                .map(|(k, v)| format!("{}={v}", k.rsplit('.').next().unwrap_or(k)))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let label = if p.name.contains('=') {
+                p.cells
+                    .iter()
+                    .map(|(k, v)| format!("{}={v}", k.rsplit('.').next().unwrap_or(k)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            } else {
+                p.name.clone()
+            };
             panels.push((label, plot_segments(&segs)));
         }
     }
@@ -380,9 +670,8 @@ fn figures(
         .map_err(|e| e.to_string())?;
     }
     // lengths against the value of a single numeric key
-    if vary.len() == 1 {
-        let xs: Option<Vec<f64>> = vary[0].values.iter().map(|v| v.parse().ok()).collect();
-        let nk = 1;
+    if let Some(key) = single_key {
+        let xs: Option<Vec<f64>> = key.values.iter().map(|v| v.parse().ok()).collect();
         let col = |name: &str| COLUMNS.iter().position(|(h, _)| *h == name).map(|i| i + nk);
         if let (Some(xs), Some(ih), Some(inet)) =
             (xs, col("half_length_m"), col("network_length_m"))
@@ -393,11 +682,7 @@ fn figures(
                     .filter_map(|(&x, r)| r[i].parse::<f64>().ok().map(|y| (x, y)))
                     .collect()
             };
-            let mut spec = PlotSpec::new(
-                format!("Sweep over {}", vary[0].key),
-                &vary[0].key,
-                "length (m)",
-            );
+            let mut spec = PlotSpec::new(format!("Sweep over {}", key.key), &key.key, "length (m)");
             spec.series.push(Series::new(
                 "half-length",
                 series(ih),

@@ -336,3 +336,103 @@ fn sweep_runs_every_point_and_tabulates_them() {
     let csv = std::fs::read_to_string(f.join("sweep.csv")).unwrap();
     assert!(csv.lines().nth(1).unwrap().contains("failed"), "{csv}");
 }
+
+/// `--schedule FILE`: named combinations, one point each, labelled by name; a second sweep into
+/// the same folder reuses the finished points (an interrupted sweep resumes) unless `--fresh`,
+/// and a changed override reruns that point only; a schedule with an unknown key stops before
+/// any run.
+#[test]
+fn sweep_schedule_runs_named_points_and_resumes() {
+    let d = tmp("schedule");
+    let sched = d.join("s.toml");
+    std::fs::write(
+        &sched,
+        "[[schedule]]\nname = \"slow\"\nset = { \"injection.rate\" = 1e-3 }\n\n\
+         [[schedule]]\nname = \"fast\"\nset = { \"injection.rate\" = 2e-3, \"fluid.viscosity\" = 1e-6 }\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let sweep = |extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "cases/kgd_toughness.toml",
+            "--schedule",
+            sched.to_str().unwrap(),
+        ];
+        for s in [
+            "mesh.file=../meshes/kgd_half_h03.msh",
+            "time.end=0.5",
+            "time.output_times=[0.5]",
+            "verify.times=[0.5]",
+        ] {
+            args.extend(["--set", s]);
+        }
+        args.extend(["--out", out.to_str().unwrap(), "-q", "--no-fields"]);
+        args.extend(extra);
+        monofrac(&args)
+    };
+    let o = sweep(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 3, "{csv}");
+    assert!(
+        lines[0].starts_with("schedule,injection.rate,fluid.viscosity,status"),
+        "{csv}"
+    );
+    let cells = |i: usize| -> Vec<&str> { lines[i].split(',').collect() };
+    let num = |c: &str| c.parse::<f64>().unwrap();
+    let (a, b) = (cells(1), cells(2));
+    assert_eq!((a[0], a[2], a[3]), ("slow", "", "completed"), "{csv}");
+    assert_eq!((b[0], b[3]), ("fast", "completed"), "{csv}");
+    assert_eq!(
+        (num(a[1]), num(b[1]), num(b[2])),
+        (1e-3, 2e-3, 1e-6),
+        "{csv}"
+    );
+    assert!(out.join("slow/summary.json").exists() && out.join("fast/summary.json").exists());
+
+    // again: nothing runs, the same table
+    let o = sweep(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(
+        so.matches("finished earlier, not run again").count(),
+        2,
+        "{so}"
+    );
+    assert_eq!(std::fs::read_to_string(out.join("sweep.csv")).unwrap(), csv);
+
+    // a changed base override makes both stale; --fresh reruns even unchanged ones
+    let o = sweep(&["--set", "cohesive.stiffness_factor=500"]);
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success() && !so.contains("finished earlier"),
+        "{so}"
+    );
+    let o = sweep(&["--set", "cohesive.stiffness_factor=500", "--fresh"]);
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success() && !so.contains("finished earlier"),
+        "{so}"
+    );
+
+    // an unknown key in the schedule: exit 2 naming it, nothing written
+    let bad = d.join("bad.toml");
+    std::fs::write(
+        &bad,
+        "[[schedule]]\nname = \"x\"\nset = { \"injection.rat\" = 1e-3 }\n",
+    )
+    .unwrap();
+    let bad_out = d.join("bad_out");
+    let o = monofrac(&[
+        "sweep",
+        "cases/kgd_toughness.toml",
+        "--schedule",
+        bad.to_str().unwrap(),
+        "--out",
+        bad_out.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, &["injection.rat", "point x"]);
+    assert!(!bad_out.join("sweep.csv").exists());
+}
