@@ -374,12 +374,25 @@ fn broken_paths(
     }
     // shortest paths from the injection point through conducting elements
     let (dist, prev) = crate::model::network_distances(&model.padj, geo, &[inj], conducts);
-    // an end of the broken network where fluid arrives from the injection side through a
+    // the broken network connected to the injection point by broken elements alone
+    let mut solid = vec![false; np];
+    solid[inj] = true;
+    let mut stack = vec![inj];
+    while let Some(v) = stack.pop() {
+        for &(w, e) in &model.padj[v] {
+            if !solid[w] && broken(e) {
+                solid[w] = true;
+                stack.push(w);
+            }
+        }
+    }
+    // an end of a broken stretch that fluid reaches from the injection side only through a
     // conducting, unbroken stretch (a pinch near the wellbore) is not a branch tip
     let fed = |i: usize| {
-        model.padj[i]
-            .iter()
-            .any(|&(w, e)| !broken(e) && conducts(e) && dist[w] < dist[i])
+        !solid[i]
+            && model.padj[i]
+                .iter()
+                .any(|&(w, e)| !broken(e) && conducts(e) && dist[w] < dist[i])
     };
     m.branch_count = (0..np)
         .filter(|&i| i != inj && degree[i] == 1 && !fed(i))

@@ -120,6 +120,9 @@ pub struct Model {
     pub h_frac: f64,
     /// Interface elements connected to an injection point (they carry fracture flow).
     pub hydraulic: Vec<bool>,
+    /// Prescribed-line elements connected to an injection point along lines alone (their fluid
+    /// terms are assembled from the start).
+    pub line_hydraulic: Vec<bool>,
     /// Pressure nodes connected to an injection point.
     pub pnode_hydraulic: Vec<bool>,
     /// Poroelastic element matrices (scenes with matrix flow).
@@ -551,12 +554,12 @@ impl Model {
                     .unwrap_or(1.0),
             });
         }
-        let dist_inj = if clusters.is_empty() {
-            vec![f64::INFINITY; np_all]
-        } else {
-            let pns: Vec<usize> = clusters.iter().map(|c| c.pnode).collect();
-            network_distances(&padj, &geo0, &pns, |_| true).0
-        };
+        let pns: Vec<usize> = clusters.iter().map(|c| c.pnode).collect();
+        let dist_inj = network_distances(&padj, &geo0, &pns, |_| true).0;
+        // the prescribed lines an injection point reaches along lines alone: they carry fluid
+        // from the start; a line reached only through a fracturable region's edges (an unused
+        // candidate path in the zone) waits for the fluid like the region's edges
+        let line_dist = network_distances(&padj, &geo0, &pns, |e| mesh.interfaces.on_line(e)).0;
 
         // ---- interface initial state: δ_init, notch, wetting
         let ne = geo0.elems.len();
@@ -584,6 +587,7 @@ impl Model {
         geo.n_pnodes = n_pnodes;
         let mut perforated = vec![false; ne];
         let mut hydraulic = vec![false; ne];
+        let mut line_hydraulic = vec![false; ne];
         let mut omega0 = vec![0.0; ne];
         if has_pf {
             let l0 = case.fracture.initial_length;
@@ -602,6 +606,8 @@ impl Model {
                 let far = dist_inj[pn[0]].max(dist_inj[pn[1]]);
                 let near = dist_inj[pn[0]].min(dist_inj[pn[1]]);
                 hydraulic[e] = far.is_finite();
+                line_hydraulic[e] =
+                    ifs.on_line(e) && line_dist[pn[0]].max(line_dist[pn[1]]).is_finite();
                 if l0 > 0.0 && far <= l0 + tol && notch_path(e) {
                     hist0.damage[e] = [1.0; 3];
                     hist0.ratio[e] = [1.0; 3];
@@ -1003,6 +1009,7 @@ impl Model {
             dt_crit,
             h_frac,
             hydraulic,
+            line_hydraulic,
             pnode_hydraulic,
             poro,
             poro_materials,

@@ -874,6 +874,74 @@ fn figures(
     if has_regions(&sim.model) || sim.model.clusters.len() > 1 {
         fracture_geometry_outputs(out, sim)?;
     }
+    if sim.model.clusters.len() > 1 {
+        cluster_figures(out, &sim.model)?;
+    }
+    Ok(())
+}
+
+/// `cluster_lengths.png` (each cluster's fracture length against time) and `cluster_rates.png`
+/// (each cluster's share of the pump rate against time, wellbore scenes), from history.csv.
+fn cluster_figures(out: &Path, m: &Model) -> Result<(), crate::output::vtu::OutputError> {
+    let Ok(text) = std::fs::read_to_string(out.join("history.csv")) else {
+        return Ok(());
+    };
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let col = |name: &str| head.iter().position(|h| *h == name);
+    let Some(it) = col("time_s") else {
+        return Ok(());
+    };
+    let series = |prefix: &str, scale: &dyn Fn(&[f64], f64) -> f64| -> Vec<Series> {
+        m.clusters
+            .iter()
+            .filter_map(|c| {
+                let i = col(&format!("{prefix}{}", c.name))?;
+                let pts = rows
+                    .iter()
+                    .skip(1)
+                    .map(|r| (r[it], scale(r, r[i])))
+                    .filter(|p| p.1.is_finite())
+                    .collect();
+                Some(Series::new(c.name.clone(), pts, SeriesStyle::Line))
+            })
+            .collect()
+    };
+    let mut spec = PlotSpec::new(
+        "Fracture length of each cluster",
+        "time (s)",
+        "length, tip to tip (m)",
+    );
+    spec.series = series("length_m_", &|_, v| v);
+    line_plot(&out.join("cluster_lengths.png"), &spec)?;
+    let rate_cols: Vec<usize> = m
+        .clusters
+        .iter()
+        .filter_map(|c| col(&format!("rate_m3s_{}", c.name)))
+        .collect();
+    if rate_cols.len() == m.clusters.len() {
+        let mut spec = PlotSpec::new(
+            "Share of the pump rate taken by each cluster",
+            "time (s)",
+            "rate share (-)",
+        );
+        spec.series = series("rate_m3s_", &|r, v| {
+            let total: f64 = rate_cols.iter().map(|&i| r[i]).sum();
+            if total.abs() > 0.0 {
+                v / total
+            } else {
+                f64::NAN
+            }
+        });
+        line_plot(&out.join("cluster_rates.png"), &spec)?;
+    }
     Ok(())
 }
 

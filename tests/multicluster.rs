@@ -177,3 +177,64 @@ fn the_middle_share_grows_with_the_cluster_spacing() {
         "middle shares at 5, 10, 20 m: {shares:?}"
     );
 }
+
+/// The paper's injection-rate study: the maximum aperture grows with the pump rate (paper: 1.4 →
+/// 3.2 mm from 6 to 12 m³/min).
+#[test]
+fn the_maximum_aperture_grows_with_the_pump_rate() {
+    let w = |q: &str| {
+        let (r, _) = run(
+            &format!("rate-{q}"),
+            &["wellbore.split=equal", &format!("wellbore.total_rate={q}")],
+        );
+        r.summary.final_metrics.max_aperture_m
+    };
+    let (lo, hi) = (w("0.1"), w("0.2"));
+    assert!(
+        hi > lo,
+        "max aperture {lo} m at 6 m³/min, {hi} m at 12 m³/min"
+    );
+}
+
+/// Free paths (cases/multicluster_free.toml on its coarse mesh, h = 2 m, the first 6 s): every
+/// cluster's fracture breaks beyond its 2 m notch into the fracturable zone (its broken tip at
+/// least half an element past the notch), the outer fractures mirror each other (within one
+/// element: the mesh is not exactly symmetric), the mass balance closes. The run itself checks
+/// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
+/// from the start they would leave their pressures floating (a singular first step).
+#[test]
+fn free_paths_from_three_clusters_break_out_of_their_notches() {
+    let out = std::env::temp_dir().join(format!("monofrac-mc-{}-free", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let sets: Vec<String> = [
+        "mesh.file=../meshes/multicluster_free_coarse.msh",
+        "time.end=6",
+        "time.output_times=[6.0]",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let opts = RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let r = run_case(
+        &root().join("cases/multicluster_free.toml"),
+        &sets,
+        &out,
+        &opts,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let c = &r.summary.final_metrics.clusters;
+    let half: Vec<f64> = c.iter().map(|c| c.half_length_m).collect();
+    assert!(
+        half.iter().all(|&x| x >= 3.0),
+        "half-lengths {half:?} (notches 2 m, h = 2 m)"
+    );
+    assert!(
+        (half[0] - half[2]).abs() <= 2.0,
+        "outer half-lengths {half:?}"
+    );
+    assert!(r.summary.mass_balance_error < 1e-8);
+}

@@ -220,7 +220,7 @@ pub struct Simulation {
     pub front: f64,
     /// Interface elements whose fluid terms (flow, storage, pressure load) are assembled in the
     /// next step, and the pressure nodes they touch (the others are held by `dry_pressure`).
-    /// On prescribed lines: every element connected to an injection point. In fracturable
+    /// On prescribed lines: every element connected to an injection point along lines. In fracturable
     /// regions: the wetted elements and the ring of intact ones touching their pressure nodes,
     /// into which the fluid front can advance within a step (intact rock does not conduct).
     pub active: Vec<bool>,
@@ -416,12 +416,11 @@ impl Simulation {
         let m = &self.model;
         let ne = m.hydraulic.len();
         let np = m.dofs.n_pnodes;
-        let ifs = &m.mesh.interfaces;
         let wet_p = self.pnode_wet(&self.hist.wet);
         let active: Vec<bool> = (0..ne)
             .map(|e| {
                 m.hydraulic[e]
-                    && (ifs.on_line(e)
+                    && (m.line_hydraulic[e]
                         || self.hist.wet[e]
                         || m.geo.elems[e].pnodes.iter().any(|&p| wet_p[p]))
             })
