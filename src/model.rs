@@ -519,6 +519,14 @@ impl Model {
                 }
             }
         }
+        if case.perforation.is_some()
+            && case
+                .wellbore
+                .as_ref()
+                .is_some_and(|w| w.split == crate::case::Split::Equal)
+        {
+            warnings.push("[perforation] is not used: wellbore.split = \"equal\" gives every cluster the same rate whatever its perforation friction".into());
+        }
         let mut clusters = Vec::new();
         let mut cluster_dist = Vec::new();
         for (name, base, key) in &sources {

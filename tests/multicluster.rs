@@ -58,21 +58,30 @@ fn lengths(r: &RunResult) -> Vec<f64> {
         .collect()
 }
 
-/// The paper's split: every cluster gets a third of the pump rate; the middle fracture, in the
-/// stress shadow of both neighbours, grows shorter and wider than the outer two, which stay
-/// mirror images of each other (the mesh is symmetric about x = 0 up to the mesher's
-/// round-off: equal to one element). Mass balance to 1e-8 (issue #6, item 2).
+/// The paper's split: every cluster gets a third of the pump rate, at every step; the outer
+/// fractures stay mirror images of each other (the mesh is symmetric about x = 0 up to the
+/// mesher's round-off: equal to one element, both wings) and the middle one, in the stress
+/// shadow of both, opens wider at the wellbore. Its length is not asserted: under an equal
+/// split it changes little with the shadow and its sign depends on the mesh (docs/study.md).
+/// Mass balance to 1e-8 (issue #6, item 2); the unused [perforation] is reported.
 #[test]
-fn equal_split_suppresses_the_middle_fracture() {
+fn equal_split_gives_every_cluster_a_third() {
     let (r, dir) = run("equal", &["wellbore.split=equal"]);
     let l = lengths(&r);
     assert_eq!(l.len(), 3);
     let h = 2.0; // element size on the paths (m), both wings: 2 elements of the whole length
-    assert!(l[1] < 0.8 * l[0].min(l[2]), "lengths {l:?}");
     assert!((l[0] - l[2]).abs() <= 2.0 * h + 1e-9, "outer lengths {l:?}");
     let c = &r.summary.final_metrics.clusters;
     assert!(c[1].inlet_aperture_m > c[0].inlet_aperture_m, "{c:?}");
     assert!(r.summary.mass_balance_error < 1e-8);
+    assert!(
+        r.summary
+            .warnings
+            .iter()
+            .any(|w| w.contains("[perforation] is not used")),
+        "{:?}",
+        r.summary.warnings
+    );
     let (head, rows) = history(&dir);
     let col = |n: &str| {
         head.iter()
@@ -100,15 +109,12 @@ fn equal_split_suppresses_the_middle_fracture() {
 /// down takes most of the fluid.
 #[test]
 fn friction_split_sums_the_pump_rate_and_limited_entry_evens_the_clusters() {
-    let (free, dir_free) = run("frictionless", &["wellbore.split=friction"]);
-    let (le, dir) = run(
-        "limited",
-        &[
-            "wellbore.split=friction",
-            "perforation.count=8",
-            "perforation.diameter=0.01",
-        ],
+    // frictionless: 1000 perforations of 5 cm drop 1e-7 of the limited-entry Δp
+    let (free, dir_free) = run(
+        "frictionless",
+        &["perforation.count=1000", "perforation.diameter=0.05"],
     );
+    let (le, dir) = run("limited", &[]);
     for (r, d) in [(&free, &dir_free), (&le, &dir)] {
         assert!(r.summary.mass_balance_error < 1e-8);
         let (head, rows) = history(d);
@@ -156,17 +162,16 @@ fn friction_split_sums_the_pump_rate_and_limited_entry_evens_the_clusters() {
     );
 }
 
-/// The paper's cluster-spacing study (Table 3): the closer the clusters, the more the middle
-/// fracture is suppressed; its share of the total length grows with the spacing.
+/// The paper's cluster-spacing study (Table 3), with the shipped wellbore (common pressure, 8
+/// perforations of 1 cm per cluster): the closer the clusters, the more the middle fracture is
+/// starved by its neighbours' stress shadows; its share of the total length grows with the
+/// spacing (coarse mesh, 20 s: 0, 0.17, 0.29 at 5, 10, 20 m).
 #[test]
 fn the_middle_share_grows_with_the_cluster_spacing() {
     let share = |s: &str| {
         let (r, _) = run(
             &format!("spacing-{s}"),
-            &[
-                "wellbore.split=equal",
-                &format!("wellbore.cluster_spacing={s}"),
-            ],
+            &[&format!("wellbore.cluster_spacing={s}")],
         );
         let l = lengths(&r);
         l[1] / l.iter().sum::<f64>()
@@ -183,10 +188,7 @@ fn the_middle_share_grows_with_the_cluster_spacing() {
 #[test]
 fn the_maximum_aperture_grows_with_the_pump_rate() {
     let w = |q: &str| {
-        let (r, _) = run(
-            &format!("rate-{q}"),
-            &["wellbore.split=equal", &format!("wellbore.total_rate={q}")],
-        );
+        let (r, _) = run(&format!("rate-{q}"), &[&format!("wellbore.total_rate={q}")]);
         r.summary.final_metrics.max_aperture_m
     };
     let (lo, hi) = (w("0.1"), w("0.2"));
@@ -196,8 +198,8 @@ fn the_maximum_aperture_grows_with_the_pump_rate() {
     );
 }
 
-/// Free paths (cases/multicluster_free.toml on its coarse mesh, h = 2 m, the first 6 s): every
-/// cluster's fracture breaks beyond its 2 m notch into the fracturable zone (its broken tip at
+/// Free paths (cases/multicluster_free.toml on its coarse mesh, h = 2 m, the first 6 s, with the
+/// equal split so that every cluster is fed): every cluster's fracture breaks beyond its 2 m notch into the fracturable zone (its broken tip at
 /// least half an element past the notch), the outer fractures mirror each other (within one
 /// element: the mesh is not exactly symmetric), the mass balance closes. The run itself checks
 /// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
@@ -210,6 +212,7 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
         "mesh.file=../meshes/multicluster_free_coarse.msh",
         "time.end=6",
         "time.output_times=[6.0]",
+        "wellbore.split=equal",
     ]
     .iter()
     .map(|s| s.to_string())

@@ -821,9 +821,6 @@ impl Case {
                     c.fail("wellbore.stop", s, "must be after wellbore.start");
                 }
             }
-            if self.perforation.is_some() && w.split == Split::Equal {
-                c.errors.push("[perforation] with wellbore.split = \"equal\": an equal split ignores perforation friction (use split = \"friction\", or drop [perforation])".into());
-            }
         } else if self.perforation.is_some() {
             c.errors
                 .push("[perforation] needs a [wellbore] (the clusters it belongs to)".into());
