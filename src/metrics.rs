@@ -1,7 +1,9 @@
 //! Fracture metrics, defined once (DESIGN.md §6).
 //!
 //! - **half-length**: the tip is the farthest point, along the fracture, of the fully broken
-//!   interface connected to the injection point through fully broken elements; within the
+//!   interface connected to the injection point through broken or fluid-filled elements (a
+//!   stretch a neighbour's stress shadow pinches near the wellbore still feeds the fracture
+//!   beyond it); within the
 //!   element where breaking stops, the tip is placed where the loading ratio δ_max/δ_f reaches 1,
 //!   interpolated linearly between integration points;
 //! - **cohesive-tip length**: the farthest damaged point (D > 0) connected to the injection point,
@@ -14,6 +16,10 @@
 //!   tip to the farthest damaged point;
 //! - **apertures**: `<δ_n>` at the integration points of wetted elements (max), and at the
 //!   injection point (inlet);
+//! - **cluster length** (`length_m_<cluster>`): the fully broken length so connected plus the
+//!   pinched stretch linking it to the cluster, for the whole fracture (over the model's share);
+//!   with several clusters the network-wide half-length, inlet values, chord and angle are those
+//!   of the longest fracture, the branch count the sum over the clusters;
 //! - **network length**: the summed length of fully broken elements; **failure mode**: an element
 //!   is counted as a shear failure when the shear share r_s² of the state in which it broke was
 //!   above 1/2, tensile otherwise.
@@ -64,7 +70,9 @@ pub struct FractureMetrics {
     pub shear_failures: usize,
     /// Fluid content of the modelled fracture (m² per m of height).
     pub fracture_volume_model: f64,
-    /// Fully broken length connected to the injection point (modelled domain, m).
+    /// Fully broken length connected to the injection point through broken or fluid-filled
+    /// elements, plus the fluid-filled stretch that links a pinched part to it (modelled
+    /// domain, m).
     #[serde(default)]
     pub connected_length_m: f64,
     /// Each cluster's fracture (scenes with several clusters; empty with one).
@@ -76,8 +84,8 @@ pub struct FractureMetrics {
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct ClusterMetrics {
     pub name: String,
-    /// Fully broken length connected to the cluster, whole fracture (both wings: the modelled
-    /// length / share), m.
+    /// The fracture's length, whole fracture (both wings: the modelled `connected_length_m` /
+    /// share), m.
     pub length_m: f64,
     /// Half-length along the fracture from the cluster (modelled wing), m.
     pub half_length_m: f64,
