@@ -563,7 +563,15 @@ impl Model {
             });
         }
         let pns: Vec<usize> = clusters.iter().map(|c| c.pnode).collect();
-        let dist_inj = network_distances(&padj, &geo0, &pns, |_| true).0;
+        // the distance to the nearest cluster
+        let dist_inj: Vec<f64> = (0..np_all)
+            .map(|i| {
+                cluster_dist
+                    .iter()
+                    .map(|d: &Vec<f64>| d[i])
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
         // the prescribed lines an injection point reaches along lines alone: they carry fluid
         // from the start; a line reached only through a fracturable region's edges (an unused
         // candidate path in the zone) waits for the fluid like the region's edges

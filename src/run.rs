@@ -883,31 +883,21 @@ fn figures(
 /// `cluster_lengths.png` (each cluster's fracture length against time) and `cluster_rates.png`
 /// (each cluster's share of the pump rate against time, wellbore scenes), from history.csv.
 fn cluster_figures(out: &Path, m: &Model) -> Result<(), crate::output::vtu::OutputError> {
-    let Ok(text) = std::fs::read_to_string(out.join("history.csv")) else {
+    let Ok((head, cols)) = crate::output::history::read_history(&out.join("history.csv")) else {
         return Ok(());
     };
-    let mut lines = text.lines();
-    let head: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    let col = |name: &str| head.iter().position(|h| *h == name);
-    let Some(it) = col("time_s") else {
+    let col = |name: &str| head.iter().position(|h| h == name).map(|i| &cols[i]);
+    let Some(t) = col("time_s") else {
         return Ok(());
     };
-    let series = |prefix: &str, scale: &dyn Fn(&[f64], f64) -> f64| -> Vec<Series> {
+    // one series per cluster of the columns `<prefix><cluster>`, each value mapped by `f(row, v)`
+    let series = |prefix: &str, f: &dyn Fn(usize, f64) -> f64| -> Vec<Series> {
         m.clusters
             .iter()
             .filter_map(|c| {
-                let i = col(&format!("{prefix}{}", c.name))?;
-                let pts = rows
-                    .iter()
-                    .skip(1)
-                    .map(|r| (r[it], scale(r, r[i])))
+                let v = col(&format!("{prefix}{}", c.name))?;
+                let pts = (1..t.len())
+                    .map(|k| (t[k], f(k, v[k])))
                     .filter(|p| p.1.is_finite())
                     .collect();
                 Some(Series::new(c.name.clone(), pts, SeriesStyle::Line))
@@ -921,19 +911,19 @@ fn cluster_figures(out: &Path, m: &Model) -> Result<(), crate::output::vtu::Outp
     );
     spec.series = series("length_m_", &|_, v| v);
     line_plot(&out.join("cluster_lengths.png"), &spec)?;
-    let rate_cols: Vec<usize> = m
+    let rates: Vec<&Vec<f64>> = m
         .clusters
         .iter()
         .filter_map(|c| col(&format!("rate_m3s_{}", c.name)))
         .collect();
-    if rate_cols.len() == m.clusters.len() {
+    if rates.len() == m.clusters.len() {
         let mut spec = PlotSpec::new(
             "Share of the pump rate taken by each cluster",
             "time (s)",
             "rate share (-)",
         );
-        spec.series = series("rate_m3s_", &|r, v| {
-            let total: f64 = rate_cols.iter().map(|&i| r[i]).sum();
+        spec.series = series("rate_m3s_", &|k, v| {
+            let total: f64 = rates.iter().map(|r| r[k]).sum();
             if total.abs() > 0.0 {
                 v / total
             } else {
