@@ -897,8 +897,8 @@ fn draw_segment_panel(
     let y_fmt = move |v: &f64| yl.label(*v);
     chart
         .configure_mesh()
-        .x_desc("x")
-        .y_desc("y")
+        .x_desc("x (m)")
+        .y_desc("y (m)")
         .axis_desc_style((FONT, 17.0 * sc))
         .label_style(tick_font)
         .x_label_formatter(&x_fmt)
