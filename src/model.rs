@@ -160,6 +160,17 @@ pub fn weibull_factors(n: usize, m: f64, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+impl Scales {
+    /// Typical magnitude of an unknown of field `f` (its column scale and FD step).
+    pub fn unknown(&self, f: Field) -> f64 {
+        match f {
+            Field::U => self.u,
+            Field::Qc => self.q,
+            Field::Pf | Field::Pm | Field::Pw => self.p,
+        }
+    }
+}
+
 impl Model {
     /// Cohesive process-zone length l_cz over the interface element size h_f (∞ without
     /// interfaces): below ~2 the softening is unresolved (a warning at build, a hint when a step
@@ -488,7 +499,7 @@ impl Model {
                 w.azimuth_deg.to_radians().sin(),
             );
             // candidate nodes: the base nodes of the fracture paths' pressure nodes
-            let cands: Vec<usize> = mesh.interfaces.pnode_base.clone();
+            let cands = &mesh.interfaces.pnode_base;
             let tol = 0.25 * h_frac;
             for c in 0..w.n_clusters {
                 let off = (c as f64 - 0.5 * (w.n_clusters as f64 - 1.0)) * w.cluster_spacing;
@@ -1043,11 +1054,7 @@ impl Model {
     /// Typical magnitude of each variable (for scaling and finite-difference checks).
     pub fn var_scales(&self) -> Vec<f64> {
         (0..self.dofs.n_vars())
-            .map(|v| match self.dofs.var_field(v) {
-                Field::U => self.scales.u,
-                Field::Qc => self.scales.q,
-                Field::Pf | Field::Pm | Field::Pw => self.scales.p,
-            })
+            .map(|v| self.scales.unknown(self.dofs.var_field(v)))
             .collect()
     }
 

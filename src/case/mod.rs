@@ -762,9 +762,6 @@ impl Case {
             c.finite("loads.plate_force", v);
         }
         c.range("loads.plate_share", l.plate_share, 0.0, 1.0, false);
-        if l.plate_share <= 0.0 {
-            c.fail("loads.plate_share", l.plate_share, "must be in (0, 1]");
-        }
         for (i, p) in self.probes.iter().enumerate() {
             if !["ux", "uy", "p_m", "p_f"].contains(&p.field.as_str()) {
                 c.errors.push(format!(
@@ -812,15 +809,7 @@ impl Case {
             c.finite("wellbore.origin[1]", w.origin[1]);
             c.finite("wellbore.azimuth_deg", w.azimuth_deg);
             c.range("wellbore.share", w.share, 0.0, 1.0, false);
-            if w.share <= 0.0 {
-                c.fail("wellbore.share", w.share, "must be in (0, 1]");
-            }
-            c.nonneg("wellbore.start", w.start);
-            if let Some(s) = w.stop {
-                if !(s > w.start) {
-                    c.fail("wellbore.stop", s, "must be after wellbore.start");
-                }
-            }
+            c.pumping_window("wellbore", w.start, w.stop);
         } else if self.perforation.is_some() {
             c.errors
                 .push("[perforation] needs a [wellbore] (the clusters it belongs to)".into());
@@ -835,13 +824,6 @@ impl Case {
                 1.0,
                 false,
             );
-            if p.discharge_coefficient <= 0.0 {
-                c.fail(
-                    "perforation.discharge_coefficient",
-                    p.discharge_coefficient,
-                    "must be in (0, 1]",
-                );
-            }
         }
     }
 
@@ -868,15 +850,7 @@ impl Case {
         if let Some(inj) = &self.injection {
             c.nonneg("injection.rate", inj.rate);
             c.range("injection.share", inj.share, 0.0, 1.0, false);
-            if inj.share <= 0.0 {
-                c.fail("injection.share", inj.share, "must be in (0, 1]");
-            }
-            c.nonneg("injection.start", inj.start);
-            if let Some(s) = inj.stop {
-                if !(s > inj.start) {
-                    c.fail("injection.stop", s, "must be after injection.start");
-                }
-            }
+            c.pumping_window("injection", inj.start, inj.stop);
         }
         self.validate_wellbore(&mut c);
         let co = &self.cohesive;
@@ -1170,14 +1144,29 @@ impl Checker {
             self.fail(key, v, "must be >= 0");
         }
     }
+    /// `v` in [lo, hi] (`closed`) or in (lo, hi].
     fn range(&mut self, key: &str, v: f64, lo: f64, hi: f64, closed: bool) {
-        if self.finite(key, v) && (v < lo || v > hi) {
+        let below = if closed { v < lo } else { v <= lo };
+        if self.finite(key, v) && (below || v > hi) {
             let why = if closed {
                 format!("must be in [{lo}, {hi}]")
             } else {
                 format!("must be in ({lo}, {hi}]")
             };
             self.fail(key, v, &why);
+        }
+    }
+    /// `<table>.start` ≥ 0 and `<table>.stop`, if given, after it.
+    fn pumping_window(&mut self, table: &str, start: f64, stop: Option<f64>) {
+        self.nonneg(&format!("{table}.start"), start);
+        if let Some(s) = stop {
+            if !(s > start) {
+                self.fail(
+                    &format!("{table}.stop"),
+                    s,
+                    &format!("must be after {table}.start"),
+                );
+            }
         }
     }
     fn open_range(&mut self, key: &str, v: f64, lo: f64, hi: f64) {

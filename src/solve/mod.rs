@@ -268,11 +268,7 @@ impl Simulation {
             .dofs
             .dof_field
             .iter()
-            .map(|f| match f {
-                Field::U => model.scales.u,
-                Field::Qc => model.scales.q,
-                Field::Pf | Field::Pm | Field::Pw => model.scales.p,
-            })
+            .map(|&f| model.scales.unknown(f))
             .collect();
         let x = model.x0.clone();
         let hist = model.hist0.clone();
