@@ -9,7 +9,9 @@
 use std::collections::BinaryHeap;
 use std::sync::Arc;
 
-use crate::case::{physics, Case, LeakoffModel, NotchExposure, Permeability, TractionSpec};
+use crate::case::{
+    physics, Case, ExchangeLaw, LeakoffModel, NotchExposure, Permeability, TractionSpec,
+};
 use crate::constitutive::cohesive::CohesiveLaw;
 use crate::constitutive::elastic::{
     in_situ_stress, p_wave_speed, plane_modulus, plane_strain_d, traction,
@@ -25,8 +27,8 @@ use crate::terms::{
     injection::Injection,
     leakoff::CarterLeakoff,
     poro::{
-        BiotCoupling, CoupledLeakoff, DarcyFlow, MatrixInflow, MatrixStorage, PointForce,
-        PoroElements, PoroMaterial,
+        BiotCoupling, BoundaryLayer, CoupledLeakoff, DarcyFlow, MatrixInflow, MatrixStorage,
+        PointForce, PoroElements, PoroMaterial,
     },
     stress_div::StressDivergence,
     traction::BoundaryTraction,
@@ -530,6 +532,12 @@ impl Model {
                 }
             }
         }
+        if case.leakoff.exchange_law.is_some() && case.leakoff.model != LeakoffModel::Coupled {
+            warnings.push(
+                "leakoff.exchange_law is not used: it applies to leakoff.model = \"coupled\""
+                    .into(),
+            );
+        }
         if case.perforation.is_some()
             && case
                 .wellbore
@@ -796,10 +804,13 @@ impl Model {
                     .or(rock.permeability.as_ref())
                     .map_or([0.0; 3], Permeability::tensor);
                 let mu = case.fluid.viscosity;
+                // laterally confined (P-wave) modulus of the drained skeleton
+                let m_oed = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
                 poro_materials.push(PoroMaterial {
                     alpha,
                     biot_modulus: mb,
                     mobility: [k[0] / mu, k[1] / mu, k[2] / mu],
+                    storage_1d: 1.0 / mb + alpha * alpha / m_oed,
                 });
             }
         }
@@ -937,14 +948,62 @@ impl Model {
                 leakoff = Some(lk);
             }
             if case.leakoff.model == LeakoffModel::Coupled && has_pm {
-                let mob = poro_materials
+                // the most permeable region's rock sets the exchange
+                let rock = poro_materials
                     .iter()
-                    .map(|m| m.mobility[0].max(m.mobility[1]))
-                    .fold(0.0, f64::max);
+                    .max_by(|a, b| {
+                        let m = |m: &PoroMaterial| m.mobility[0].max(m.mobility[1]);
+                        m(a).total_cmp(&m(b))
+                    })
+                    .expect("matrix flow has a material");
+                let mob = rock.mobility[0].max(rock.mobility[1]);
                 let exchange = case
                     .leakoff
                     .exchange_coefficient
                     .unwrap_or(100.0 * mob / h_frac);
+                let layer = (case.leakoff.exchange_law.unwrap_or_default()
+                    == ExchangeLaw::BoundaryLayer
+                    && mob > 0.0)
+                    .then(|| {
+                        // patch depth of each matrix node on a fracture: its lumped (P1) area
+                        // over the length of fracture faces it serves
+                        let npe = mesh.npe();
+                        let mut area = vec![0.0; n_nodes];
+                        for t in 0..mesh.cells.len() / npe {
+                            let c = &mesh.cells[t * npe..t * npe + 3];
+                            let [a, b, d] = [0, 1, 2].map(|i| mesh.nodes[c[i]]);
+                            let at = 0.5
+                                * ((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]))
+                                    .abs();
+                            for &n in c {
+                                area[pm_var_of_node[n] - pm_first] += at / 3.0;
+                            }
+                        }
+                        let mut faces = vec![0.0; n_nodes];
+                        for (e, g) in geo.elems.iter().enumerate() {
+                            for &n in &mesh.interfaces.elements[e].minus[..2] {
+                                // both faces, half the element at each end
+                                faces[pm_var_of_node[n] - pm_first] += g.length;
+                            }
+                        }
+                        let depth = geo
+                            .elems
+                            .iter()
+                            .enumerate()
+                            .map(|(e, _)| {
+                                let ie = &mesh.interfaces.elements[e];
+                                [0, 1].map(|k| {
+                                    let v = pm_var_of_node[ie.minus[k]] - pm_first;
+                                    area[v] / faces[v]
+                                })
+                            })
+                            .collect();
+                        BoundaryLayer {
+                            mobility: mob,
+                            diffusivity: mob / rock.storage_1d,
+                            depth,
+                        }
+                    });
                 let elems = geo
                     .elems
                     .iter()
@@ -958,7 +1017,13 @@ impl Model {
                         )
                     })
                     .collect();
-                let cl = Arc::new(CoupledLeakoff { elems, exchange });
+                let pnodes = geo.elems.iter().map(|g| g.pnodes).collect();
+                let cl = Arc::new(CoupledLeakoff {
+                    elems,
+                    pnodes,
+                    exchange,
+                    layer,
+                });
                 terms.push(Box::new(cl.clone()));
                 coupled = Some(cl);
             }

@@ -356,6 +356,26 @@ fn poroelastic_terms_match_finite_differences() {
             "pore_pressure.gravity=[0, -9.81]",
             "pore_pressure.initial=3e6",
             "leakoff.model=coupled",
+            "leakoff.exchange_law=constant",
+        ],
+    );
+}
+
+/// Coupled leak-off through a diffusion layer the mesh does not resolve (the default exchange
+/// law) on a tight matrix (c ≈ 1e-5 m²/s), where the layer is thin against the elements at the
+/// state's times (t = 1 s, wetted at 0.3 s: ℓ_d = √(π c τ) ≈ 5 mm): the step's λ depends on the
+/// wetting times, not on the unknowns, so the exchange stays linear in (p_f, p_m).
+#[test]
+fn boundary_layer_leakoff_matches_finite_differences() {
+    check_with(
+        2,
+        &[
+            "mesh.refine=1",
+            "rock.permeability=1e-18",
+            "rock.biot_coefficient=0.8",
+            "rock.biot_modulus=1e10",
+            "pore_pressure.initial=3e6",
+            "leakoff.model=coupled",
         ],
     );
 }

@@ -231,8 +231,9 @@ fn matrix_pressure_only_where_the_scene_has_matrix_flow() {
 /// Coupled leak-off on the K-vertex scene with a permeable matrix (k = 1e-17 m², 1 s): fluid
 /// moves from the fracture into the matrix through the wetted faces, the whole-model balance
 /// (injected = Δ fracture + Δ matrix) closes to 1e-8, the matrix gains exactly what left the
-/// fracture (no drained boundary here), and p_m follows p_f at the injection point to within the
-/// exchange layer's share of the drop (λ = 100 k/(μ h): ~1 % of the net pressure; 5 % allowed).
+/// fracture (no drained boundary here), and with the constant exchange law p_m follows p_f at
+/// the injection point to within the exchange's share of the drop (λ = 100 k/(μ h): ~1 % of the
+/// net pressure; 5 % allowed).
 /// Carter leak-off works beside the poroelastic matrix too (the leaked fluid leaves the model).
 #[test]
 fn coupled_and_carter_leakoff_with_a_poroelastic_matrix() {
@@ -245,7 +246,7 @@ fn coupled_and_carter_leakoff_with_a_poroelastic_matrix() {
         "verify.times=[1]",
     ];
     let mut sets: Vec<&str> = base.to_vec();
-    sets.push("leakoff.model=coupled");
+    sets.extend(["leakoff.model=coupled", "leakoff.exchange_law=constant"]);
     let mut sim = Simulation::new(Model::new(load("cases/kgd_toughness.toml", &sets)).unwrap());
     sim.advance_to(1.0, &mut |_, _| {}).expect("coupled run");
     let mb = sim.mass_balance_error();
@@ -418,5 +419,46 @@ fn prescribed_boundary_pressure_loads_the_solid_and_closes_the_balance() {
     assert!(
         p_bc > p_load + 0.1e6,
         "boundary pressure did not diffuse in: {p_bc:.4e}"
+    );
+}
+
+/// Coupled leak-off when the pressure diffusion layer beside the faces is thinner than the
+/// elements (k = 1e-18 m², μ = 1e-6 Pa·s, M_b = 1e8 Pa: c = 1.0e-4 m²/s, ℓ_d = √(π c t) = 4 cm
+/// at 5 s against 15 cm elements on the path), on the K-vertex scene. The reference is the
+/// default law (`exchange_law = "boundary_layer"`) on a 3.75 cm path (measured 0.235 of the
+/// injected fluid; both laws reach 0.235 at 1–2 cm, `scripts/exchange-ladder`). On the 15 cm
+/// path the layer law must be within 20 %: it is exact to first order in the layer's share of
+/// the node's patch, which reaches ~0.6 at the end of this run, and the ladder measures −16 %
+/// there. Its error must also be under a quarter of the constant law's, which fills the patch
+/// of every wetted node at once (measured +130 %).
+#[test]
+fn coupled_leakoff_of_an_unresolved_layer_hardly_depends_on_the_mesh() {
+    let run = |mesh: &str, law: &str| {
+        let file = format!("mesh.file=../meshes/{mesh}");
+        let law = format!("leakoff.exchange_law={law}");
+        let sets = [
+            "rock.permeability=1e-18",
+            "rock.biot_coefficient=0.7",
+            "rock.biot_modulus=1e8",
+            "leakoff.model=coupled",
+            &file,
+            &law,
+        ];
+        let mut sim = Simulation::new(Model::new(load("cases/kgd_toughness.toml", &sets)).unwrap());
+        sim.advance_to(5.0, &mut |_, _| {}).expect("coupled run");
+        assert!(sim.mass_balance_error() <= 1e-8);
+        sim.leaked_coupled / sim.injected
+    };
+    let fine = run("kgd_half_lp6_h00375.msh", "boundary_layer");
+    let coarse = run("kgd_half_h015.msh", "boundary_layer");
+    let constant = run("kgd_half_h015.msh", "constant");
+    println!("leaked fraction: layer law {coarse:.4} (15 cm), {fine:.4} (3.75 cm); constant {constant:.4} (15 cm)");
+    assert!(
+        (coarse / fine - 1.0).abs() < 0.2,
+        "layer law: {coarse:.4} on 15 cm against {fine:.4} on 3.75 cm"
+    );
+    assert!(
+        (coarse - fine).abs() < 0.25 * (constant - fine).abs(),
+        "on 15 cm the layer law leaks {coarse:.4}, the constant law {constant:.4}; resolved {fine:.4}"
     );
 }

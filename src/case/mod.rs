@@ -433,6 +433,19 @@ pub enum LeakoffModel {
     Coupled,
 }
 
+/// Exchange law of coupled leak-off between a wetted fracture and the matrix node on its face.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExchangeLaw {
+    /// λ constant (`exchange_coefficient`): right once the mesh resolves the pressure diffusion
+    /// layer beside the faces, √(c t) ≳ h.
+    Constant,
+    /// λ(t − t0) of the diffusion layer the mesh does not resolve (a sub-grid Carter law driven
+    /// by p_f − p_m), becoming the constant λ once the layer has filled the node's patch.
+    #[default]
+    BoundaryLayer,
+}
+
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NotchExposure {
@@ -464,6 +477,12 @@ pub struct Leakoff {
     /// of wetted fracture (both faces). Default: 100 k/(μ h_f), large enough that p_m follows p_f
     /// on the wetted faces.
     pub exchange_coefficient: Option<f64>,
+    /// Coupled leak-off: `"boundary_layer"` (default: the exchange through the pressure
+    /// diffusion layer the mesh does not resolve, λ(τ) = 2 (k/μ) / ℓ(τ), τ = t − t0, ℓ =
+    /// ℓ_d (1 − 2ℓ_d/(π a))₊ + 2 (k/μ)/λ_c, ℓ_d = √(π c τ), c the matrix diffusivity, a the
+    /// patch depth of the node; see `terms::poro::BoundaryLayer`) or `"constant"` (λ =
+    /// `exchange_coefficient` at all times).
+    pub exchange_law: Option<ExchangeLaw>,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]

@@ -29,6 +29,9 @@ pub struct PoroMaterial {
     pub biot_modulus: f64,
     /// Mobility tensor k/μ `[xx, yy, xy]` (m²/(Pa·s)).
     pub mobility: [f64; 3],
+    /// Storage of one-dimensional (laterally confined) diffusion, `1/M_b + α²/(K_dry + 4G/3)`
+    /// (1/Pa): the matrix diffusivity normal to a fracture face is `c = (k/μ) / storage`.
+    pub storage_1d: f64,
 }
 
 /// Element matrices of the poroelastic terms, shared by the three terms.
@@ -330,19 +333,103 @@ impl Term for MatrixInflow {
 /// `q_L = λ (p_f − p_m)` per unit length (both faces), lumped at the element ends (nodal
 /// quadrature: no oscillation where p_f jumps). Removed from the fracture mass rows, added to the
 /// matrix mass rows, so it moves fluid without creating or destroying any.
+///
+/// With a [`BoundaryLayer`] λ depends on the time since the node was wetted and is averaged over
+/// the step, `Λ = (1/Δt) ∫ λ(τ − t0) dτ`; within a step it is a constant, so the term stays
+/// linear in (p_f, p_m).
 pub struct CoupledLeakoff {
     /// Per interface element: p_f variables and p_m variables of its two ends, half length.
     pub elems: Vec<([usize; 2], [usize; 2], f64)>,
-    /// λ (m/(Pa·s)).
+    /// Pressure nodes (indices of the wetting times) of each element's two ends.
+    pub pnodes: Vec<[usize; 2]>,
+    /// λ (m/(Pa·s)): the exchange once the matrix resolves the diffusion layer.
     pub exchange: f64,
+    pub layer: Option<BoundaryLayer>,
+}
+
+/// The pressure diffusion layer beside a fracture face that the matrix mesh does not resolve.
+///
+/// A face held at p_f − p_m = Δp above a matrix at rest leaks `(k/μ) Δp / √(π c τ)` per face
+/// (the one-dimensional diffusion solution, c = (k/μ)/S the diffusivity, S the laterally
+/// confined storage): over both faces λ(τ) = 2 (k/μ) / ℓ_d(τ), ℓ_d = √(π c τ). While ℓ_d is
+/// small against the element size h beside the face the P1 matrix node is the average of a patch
+/// the layer has not reached, and this λ between p_f and that node is the exchange the mesh
+/// cannot represent itself. The node carries the storage of its patch, depth a per face (its
+/// lumped matrix area over twice the fracture length it serves), so the fluid the layer has taken,
+/// S Δp · 2ℓ_d/π per face, raises it by Δp · 2ℓ_d/(π a) and the node sees only the rest of the
+/// drop: the flux stays the one-dimensional one if
+/// `ℓ(τ) = ℓ_d (1 − 2ℓ_d/(π a))₊ + ℓ_c`, `λ = 2 (k/μ) / ℓ`, `ℓ_c = 2 (k/μ)/λ_c`.
+/// Once the layer has filled the patch (ℓ_d = π a/2) the mesh resolves it and the exchange is the
+/// constant λ_c (p_m ≈ p_f on the face); ℓ_c also caps λ at the wetting instant.
+#[derive(Clone, Debug)]
+pub struct BoundaryLayer {
+    /// k/μ normal to the faces (m²/(Pa·s)).
+    pub mobility: f64,
+    /// c (m²/s).
+    pub diffusivity: f64,
+    /// Patch depth a (m) of the matrix node at each end of each interface element.
+    pub depth: Vec<[f64; 2]>,
+}
+
+impl BoundaryLayer {
+    /// λ at time τ after wetting for a node of patch depth `a`, with the resolved exchange
+    /// `lambda_c`.
+    pub fn lambda(&self, tau: f64, a: f64, lambda_c: f64) -> f64 {
+        let ld = (std::f64::consts::PI * self.diffusivity * tau.max(0.0)).sqrt();
+        let r = (1.0 - 2.0 * ld / (std::f64::consts::PI * a)).max(0.0);
+        2.0 * self.mobility / (ld * r + 2.0 * self.mobility / lambda_c)
+    }
+
+    /// `∫ λ dτ` from τ_a to τ_b, exactly. In s = √τ (dτ = 2 s ds) and with κ = √(π c), s_f the
+    /// s at which the layer fills the patch: before s_f the integrand is the rational
+    /// 4 (k/μ) s / q(s), q = κ s (1 − s/s_f) + ℓ_c = A (s − s₁)(s − s₂) with A = −κ/s_f and the
+    /// roots s₁ < 0 < s_f < s₂ (q(0) = q(s_f) = ℓ_c > 0), integrated by partial fractions; beyond
+    /// s_f λ = λ_c.
+    pub fn integral(&self, ta: f64, tb: f64, a: f64, lambda_c: f64) -> f64 {
+        let (sa, sb) = (ta.max(0.0).sqrt(), tb.max(0.0).sqrt());
+        if sb <= sa {
+            return 0.0;
+        }
+        let kappa = (std::f64::consts::PI * self.diffusivity).sqrt();
+        let s_f = 0.5 * std::f64::consts::PI * a / kappa;
+        let mid = sb.min(s_f).max(sa);
+        let mut v = lambda_c * (sb * sb - mid * mid);
+        if mid > sa {
+            let lc = 2.0 * self.mobility / lambda_c;
+            let eps = lc / (kappa * s_f);
+            let s2 = 0.5 * s_f * (1.0 + (1.0 + 4.0 * eps).sqrt());
+            let s1 = -eps * s_f * s_f / s2;
+            v += 4.0 * self.mobility * s_f / (kappa * (s2 - s1))
+                * (s2 * ((mid - sa) / (s2 - mid)).ln_1p() + s1 * ((mid - sa) / (sa - s1)).ln_1p());
+        }
+        v
+    }
 }
 
 impl CoupledLeakoff {
-    /// Leak-off rate of element `e` at `x` (m²/s).
-    pub fn rate(&self, e: usize, x: &[f64]) -> f64 {
+    /// Exchange coefficient of end `k` of element `e` over the step `(t − dt, t]`: λ, or with a
+    /// boundary layer its average over the step since the node's wetting time.
+    pub fn coefficient(&self, e: usize, k: usize, t: f64, dt: f64, t_wet: &[f64]) -> f64 {
+        match &self.layer {
+            None => self.exchange,
+            Some(b) => {
+                let t0 = t_wet
+                    .get(self.pnodes[e][k])
+                    .copied()
+                    .filter(|t| t.is_finite())
+                    .unwrap_or(t - dt);
+                // a node wetted during the step leaks from its wetting time on
+                let (ta, tb) = ((t - dt - t0).max(0.0), (t - t0).max(0.0));
+                b.integral(ta, tb, b.depth[e][k], self.exchange) / dt
+            }
+        }
+    }
+
+    /// Leak-off rate of element `e` at `x` over the step `(t − dt, t]` (m²/s).
+    pub fn rate(&self, e: usize, x: &[f64], t: f64, dt: f64, t_wet: &[f64]) -> f64 {
         let (pf, pm, hl) = self.elems[e];
         (0..2)
-            .map(|k| self.exchange * hl * (x[pf[k]] - x[pm[k]]))
+            .map(|k| self.coefficient(e, k, t, dt, t_wet) * hl * (x[pf[k]] - x[pm[k]]))
             .sum()
     }
 }
@@ -362,9 +449,10 @@ impl Term for CoupledLeakoff {
         ctx.hist.wet.get(e).copied().unwrap_or(false)
     }
     fn evaluate(&self, e: usize, ctx: &Ctx, vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>) {
-        let c = self.exchange * self.elems[e].2;
+        let hl = self.elems[e].2;
         let mut k = k;
         for a in 0..2 {
+            let c = self.coefficient(e, a, ctx.t, ctx.dt, ctx.t_wet) * hl;
             let q = c * (ctx.x[vars[a]] - ctx.x[vars[2 + a]]);
             r[a] += q;
             r[2 + a] -= q;
@@ -407,5 +495,58 @@ impl Term for PointForce {
         _k: Option<&mut [f64]>,
     ) {
         r[0] -= self.force;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::BoundaryLayer;
+    use std::f64::consts::PI;
+
+    fn layer(a: f64) -> BoundaryLayer {
+        BoundaryLayer {
+            mobility: 1e-12,
+            diffusivity: 1e-4,
+            depth: vec![[a, a]],
+        }
+    }
+
+    /// A patch far deeper than the layer and no exchange cap: the step integrals, over any
+    /// steps, add up to the one-dimensional diffusion solution's leak-off through both faces,
+    /// ∫ λ dτ = 4 (k/μ) √(τ/(π c)) per unit pressure drop (exact in s = √τ, so to round-off).
+    #[test]
+    fn a_deep_patch_leaks_the_one_dimensional_volume() {
+        let b = layer(1e15);
+        let lc = 1e30;
+        let ts = [0.0, 1e-6, 3e-3, 0.1, 0.17, 2.0, 9.5, 40.0];
+        let v: f64 = ts
+            .windows(2)
+            .map(|w| b.integral(w[0], w[1], 1e15, lc))
+            .sum();
+        let exact = 4.0 * b.mobility * (40.0 / (PI * b.diffusivity)).sqrt();
+        assert!((v / exact - 1.0).abs() < 1e-12, "{v:e} against {exact:e}");
+    }
+
+    /// Once the layer has filled the patch (ℓ_d = π a / 2) the exchange is the constant λ_c, and
+    /// λ reaches it continuously; the closed-form step integral matches a fine midpoint sum in τ
+    /// on a step across that point (the sum's own error, O(Δτ²) on a kinked integrand, is ~1e-9).
+    #[test]
+    fn the_layer_hands_over_to_the_constant_exchange_continuously() {
+        let a = 0.05;
+        let b = layer(a);
+        let lc = 100.0 * b.mobility / 0.15;
+        let t_full = (0.5 * PI * a).powi(2) / (PI * b.diffusivity);
+        assert!((b.lambda(t_full * (1.0 + 1e-9), a, lc) / lc - 1.0).abs() < 1e-6);
+        assert!(b.lambda(0.25 * t_full, a, lc) < lc);
+        let beyond = b.integral(2.0 * t_full, 3.0 * t_full, a, lc);
+        assert!((beyond / (lc * t_full) - 1.0).abs() < 1e-14);
+        let (ta, tb) = (0.3 * t_full, 1.7 * t_full);
+        let n = 200_000;
+        let h = (tb - ta) / n as f64;
+        let fine: f64 = (0..n)
+            .map(|i| h * b.lambda(ta + (i as f64 + 0.5) * h, a, lc))
+            .sum();
+        let v = b.integral(ta, tb, a, lc);
+        assert!((v / fine - 1.0).abs() < 1e-8, "{v:e} against {fine:e}");
     }
 }
