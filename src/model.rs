@@ -965,10 +965,10 @@ impl Model {
                     == ExchangeLaw::BoundaryLayer
                     && mob > 0.0)
                     .then(|| {
-                        // patch depth of each matrix node on a fracture: its lumped (P1) area
-                        // over the length of fracture faces it serves
+                        // the lumped (P1) area of each matrix node and the interface elements
+                        // ending at it: the patch depth of the nodes on the fractures
                         let npe = mesh.npe();
-                        let mut area = vec![0.0; n_nodes];
+                        let mut area = vec![0.0; n_mnodes];
                         for t in 0..mesh.cells.len() / npe {
                             let c = &mesh.cells[t * npe..t * npe + 3];
                             let [a, b, d] = [0, 1, 2].map(|i| mesh.nodes[c[i]]);
@@ -979,29 +979,25 @@ impl Model {
                                 area[pm_var_of_node[n] - pm_first] += at / 3.0;
                             }
                         }
-                        let mut faces = vec![0.0; n_nodes];
-                        for (e, g) in geo.elems.iter().enumerate() {
-                            for &n in &mesh.interfaces.elements[e].minus[..2] {
-                                // both faces, half the element at each end
-                                faces[pm_var_of_node[n] - pm_first] += g.length;
+                        let node: Vec<[usize; 2]> = mesh
+                            .interfaces
+                            .elements
+                            .iter()
+                            .map(|ie| [0, 1].map(|k| pm_var_of_node[ie.minus[k]] - pm_first))
+                            .collect();
+                        let mut elems_at = vec![Vec::new(); n_mnodes];
+                        for (e, nd) in node.iter().enumerate() {
+                            for &v in nd {
+                                elems_at[v].push(e);
                             }
                         }
-                        let depth = geo
-                            .elems
-                            .iter()
-                            .enumerate()
-                            .map(|(e, _)| {
-                                let ie = &mesh.interfaces.elements[e];
-                                [0, 1].map(|k| {
-                                    let v = pm_var_of_node[ie.minus[k]] - pm_first;
-                                    area[v] / faces[v]
-                                })
-                            })
-                            .collect();
                         BoundaryLayer {
                             mobility: mob,
                             diffusivity: mob / rock.storage_1d,
-                            depth,
+                            node,
+                            area,
+                            elems_at,
+                            length: geo.elems.iter().map(|g| g.length).collect(),
                         }
                     });
                 let elems = geo

@@ -426,7 +426,8 @@ fn prescribed_boundary_pressure_loads_the_solid_and_closes_the_balance() {
 /// elements (k = 1e-18 m², μ = 1e-6 Pa·s, M_b = 1e8 Pa: c = 1.0e-4 m²/s, ℓ_d = √(π c t) = 4 cm
 /// at 5 s against 15 cm elements on the path), on the K-vertex scene. The reference is the
 /// default law (`exchange_law = "boundary_layer"`) on a 3.75 cm path (measured 0.235 of the
-/// injected fluid; both laws reach 0.235 at 1–2 cm, `scripts/exchange-ladder`). On the 15 cm
+/// injected fluid, 0.235 on a 2 cm path too; the constant law comes down to 0.252 there,
+/// `scripts/exchange-ladder`). On the 15 cm
 /// path the layer law must be within 20 %: it is exact to first order in the layer's share of
 /// the node's patch, which reaches ~0.6 at the end of this run, and the ladder measures −16 %
 /// there. Its error must also be under a quarter of the constant law's, which fills the patch

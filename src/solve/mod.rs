@@ -942,7 +942,8 @@ impl Simulation {
         if let Some(cl) = &self.model.coupled {
             for e in 0..self.hist.wet.len() {
                 if self.hist.wet[e] {
-                    self.leaked_coupled += cl.rate(e, &x, t_new, dt, &self.hist.t_wet) * dt;
+                    self.leaked_coupled +=
+                        cl.rate(e, &x, t_new, dt, &self.hist.t_wet, &self.hist.wet) * dt;
                 }
             }
         }

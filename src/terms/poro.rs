@@ -361,17 +361,40 @@ pub struct CoupledLeakoff {
 /// `ℓ(τ) = ℓ_d (1 − 2ℓ_d/(π a))₊ + ℓ_c`, `λ = 2 (k/μ) / ℓ`, `ℓ_c = 2 (k/μ)/λ_c`.
 /// Once the layer has filled the patch (ℓ_d = π a/2) the mesh resolves it and the exchange is the
 /// constant λ_c (p_m ≈ p_f on the face); ℓ_c also caps λ at the wetting instant.
+///
+/// The face length a node serves counts the wetted interface elements at the node in the step
+/// (a tip node serves one, a node inside a straight fracture two, a junction more), so in a
+/// fracturable region, with interfaces on every edge, the patch is shared only among the edges
+/// that carry fluid.
 #[derive(Clone, Debug)]
 pub struct BoundaryLayer {
     /// k/μ normal to the faces (m²/(Pa·s)).
     pub mobility: f64,
     /// c (m²/s).
     pub diffusivity: f64,
-    /// Patch depth a (m) of the matrix node at each end of each interface element.
-    pub depth: Vec<[f64; 2]>,
+    /// Matrix node (index from the first p_m unknown) at each end of each interface element.
+    pub node: Vec<[usize; 2]>,
+    /// Lumped (P1) matrix area of each such node (m²).
+    pub area: Vec<f64>,
+    /// Interface elements ending at each node.
+    pub elems_at: Vec<Vec<usize>>,
+    /// Length of each interface element (m).
+    pub length: Vec<f64>,
 }
 
 impl BoundaryLayer {
+    /// Patch depth a (m) of the node at end `k` of element `e`: its area over the length of
+    /// wetted faces it serves (both faces of half of every wetted element at the node).
+    pub fn depth(&self, e: usize, k: usize, wet: &[bool]) -> f64 {
+        let v = self.node[e][k];
+        let faces: f64 = self.elems_at[v]
+            .iter()
+            .filter(|&&f| f == e || wet.get(f).copied().unwrap_or(false))
+            .map(|&f| self.length[f])
+            .sum();
+        self.area[v] / faces
+    }
+
     /// λ at time τ after wetting for a node of patch depth `a`, with the resolved exchange
     /// `lambda_c`.
     pub fn lambda(&self, tau: f64, a: f64, lambda_c: f64) -> f64 {
@@ -409,7 +432,15 @@ impl BoundaryLayer {
 impl CoupledLeakoff {
     /// Exchange coefficient of end `k` of element `e` over the step `(t − dt, t]`: λ, or with a
     /// boundary layer its average over the step since the node's wetting time.
-    pub fn coefficient(&self, e: usize, k: usize, t: f64, dt: f64, t_wet: &[f64]) -> f64 {
+    pub fn coefficient(
+        &self,
+        e: usize,
+        k: usize,
+        t: f64,
+        dt: f64,
+        t_wet: &[f64],
+        wet: &[bool],
+    ) -> f64 {
         match &self.layer {
             None => self.exchange,
             Some(b) => {
@@ -420,16 +451,16 @@ impl CoupledLeakoff {
                     .unwrap_or(t - dt);
                 // a node wetted during the step leaks from its wetting time on
                 let (ta, tb) = ((t - dt - t0).max(0.0), (t - t0).max(0.0));
-                b.integral(ta, tb, b.depth[e][k], self.exchange) / dt
+                b.integral(ta, tb, b.depth(e, k, wet), self.exchange) / dt
             }
         }
     }
 
     /// Leak-off rate of element `e` at `x` over the step `(t − dt, t]` (m²/s).
-    pub fn rate(&self, e: usize, x: &[f64], t: f64, dt: f64, t_wet: &[f64]) -> f64 {
+    pub fn rate(&self, e: usize, x: &[f64], t: f64, dt: f64, t_wet: &[f64], wet: &[bool]) -> f64 {
         let (pf, pm, hl) = self.elems[e];
         (0..2)
-            .map(|k| self.coefficient(e, k, t, dt, t_wet) * hl * (x[pf[k]] - x[pm[k]]))
+            .map(|k| self.coefficient(e, k, t, dt, t_wet, wet) * hl * (x[pf[k]] - x[pm[k]]))
             .sum()
     }
 }
@@ -452,7 +483,7 @@ impl Term for CoupledLeakoff {
         let hl = self.elems[e].2;
         let mut k = k;
         for a in 0..2 {
-            let c = self.coefficient(e, a, ctx.t, ctx.dt, ctx.t_wet) * hl;
+            let c = self.coefficient(e, a, ctx.t, ctx.dt, ctx.t_wet, &ctx.hist.wet) * hl;
             let q = c * (ctx.x[vars[a]] - ctx.x[vars[2 + a]]);
             r[a] += q;
             r[2 + a] -= q;
@@ -507,7 +538,10 @@ mod tests {
         BoundaryLayer {
             mobility: 1e-12,
             diffusivity: 1e-4,
-            depth: vec![[a, a]],
+            node: vec![[0, 1]],
+            area: vec![a, a],
+            elems_at: vec![vec![0], vec![0]],
+            length: vec![1.0],
         }
     }
 
