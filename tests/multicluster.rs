@@ -8,8 +8,9 @@
 //! On this mesh the process zone spans 1.1 elements and the breakdown of each cluster is a
 //! knife edge: which cluster breaks down first, and whether a squeezed middle cluster breaks
 //! down at all within 20 s, follows the mesh's round-off asymmetry and the step sequence. With
-//! leak-off a cluster that waits for breakdown leaks its notch pressure into the matrix, so such
-//! a lag is frozen in instead of closing. The tests assert what does not hang on that edge.
+//! the poroelastic matrix such a lag is frozen in instead of closing (with or without leak-off;
+//! with leak-off a waiting cluster also leaks its notch pressure into the matrix). The tests
+//! assert what does not hang on that edge.
 
 use std::path::{Path, PathBuf};
 

@@ -344,6 +344,7 @@ pub struct CoupledLeakoff {
     pub pnodes: Vec<[usize; 2]>,
     /// λ (m/(Pa·s)): the exchange once the matrix resolves the diffusion layer.
     pub exchange: f64,
+    /// The diffusion layer of `leakoff.exchange_law = "boundary_layer"`; `None`: λ constant.
     pub layer: Option<BoundaryLayer>,
 }
 
