@@ -972,9 +972,7 @@ impl Model {
                         for t in 0..mesh.cells.len() / npe {
                             let c = &mesh.cells[t * npe..t * npe + 3];
                             let [a, b, d] = [0, 1, 2].map(|i| mesh.nodes[c[i]]);
-                            let at = 0.5
-                                * ((b[0] - a[0]) * (d[1] - a[1]) - (d[0] - a[0]) * (b[1] - a[1]))
-                                    .abs();
+                            let at = crate::fem::signed_area(a, b, d).abs();
                             for &n in c {
                                 area[pm_var_of_node[n] - pm_first] += at / 3.0;
                             }
