@@ -995,7 +995,6 @@ impl Model {
                             node,
                             area,
                             elems_at,
-                            length: geo.elems.iter().map(|g| g.length).collect(),
                         }
                     });
                 let elems = geo

@@ -379,23 +379,9 @@ pub struct BoundaryLayer {
     pub area: Vec<f64>,
     /// Interface elements ending at each node.
     pub elems_at: Vec<Vec<usize>>,
-    /// Length of each interface element (m).
-    pub length: Vec<f64>,
 }
 
 impl BoundaryLayer {
-    /// Patch depth a (m) of the node at end `k` of element `e`: its area over the length of
-    /// wetted faces it serves (both faces of half of every wetted element at the node).
-    pub fn depth(&self, e: usize, k: usize, wet: &[bool]) -> f64 {
-        let v = self.node[e][k];
-        let faces: f64 = self.elems_at[v]
-            .iter()
-            .filter(|&&f| f == e || wet.get(f).copied().unwrap_or(false))
-            .map(|&f| self.length[f])
-            .sum();
-        self.area[v] / faces
-    }
-
     /// λ at time τ after wetting for a node of patch depth `a`, with the resolved exchange
     /// `lambda_c`.
     pub fn lambda(&self, tau: f64, a: f64, lambda_c: f64) -> f64 {
@@ -431,6 +417,19 @@ impl BoundaryLayer {
 }
 
 impl CoupledLeakoff {
+    /// Patch depth a (m) of the matrix node at end `k` of element `e`: its area over the length
+    /// of wetted faces it serves (both faces of half of every wetted element at the node, i.e.
+    /// each element's whole length).
+    fn depth(&self, b: &BoundaryLayer, e: usize, k: usize, wet: &[bool]) -> f64 {
+        let v = b.node[e][k];
+        let faces: f64 = b.elems_at[v]
+            .iter()
+            .filter(|&&f| f == e || wet.get(f).copied().unwrap_or(false))
+            .map(|&f| 2.0 * self.elems[f].2)
+            .sum();
+        b.area[v] / faces
+    }
+
     /// Exchange coefficient of end `k` of element `e` over the step `(t − dt, t]`: λ, or with a
     /// boundary layer its average over the step since the node's wetting time.
     pub fn coefficient(
@@ -452,7 +451,7 @@ impl CoupledLeakoff {
                     .unwrap_or(t - dt);
                 // a node wetted during the step leaks from its wetting time on
                 let (ta, tb) = ((t - dt - t0).max(0.0), (t - t0).max(0.0));
-                b.integral(ta, tb, b.depth(e, k, wet), self.exchange) / dt
+                b.integral(ta, tb, self.depth(b, e, k, wet), self.exchange) / dt
             }
         }
     }
@@ -542,7 +541,6 @@ mod tests {
             node: vec![[0, 1]],
             area: vec![a, a],
             elems_at: vec![vec![0], vec![0]],
-            length: vec![1.0],
         }
     }
 
