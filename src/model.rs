@@ -26,6 +26,7 @@ use crate::terms::{
     frac_storage::FractureStorage,
     injection::Injection,
     leakoff::CarterLeakoff,
+    pore_faces::PorePressureOnFaces,
     poro::{
         BiotCoupling, BoundaryLayer, CoupledLeakoff, DarcyFlow, MatrixInflow, MatrixStorage,
         PointForce, PoroElements, PoroMaterial,
@@ -663,24 +664,49 @@ impl Model {
             _ => Vec::new(),
         });
         let k_law = law.map_or(1.0, |l| l.k);
+        // the pore pressure acts on the faces of dry interfaces (effective stress)
+        let pore_on_faces = has_pm && ne > 0 && case.cohesive.effective_stress.unwrap_or(true);
+        // initial p_m at the end (vertex) nodes of each interface element
+        let pm_ends = |e: usize| {
+            let ie = &mesh.interfaces.elements[e];
+            [0, 1].map(|k| p_ref[pm_var_of_node[ie.minus[k]] - pm_first])
+        };
         let mut closure_max: f64 = 0.0;
         for e in 0..ne {
+            let pe = if pore_on_faces { pm_ends(e) } else { [0.0; 2] };
             let g = &mut geo.elems[e];
             for q in 0..g.npt {
                 let t = traction(sigma0, g.n[q]);
                 let ts = t[0] * g.s[q][0] + t[1] * g.s[q][1];
                 let tn = t[0] * g.n[q][0] + t[1] * g.n[q][1];
-                // effective traction T' = σ0·n + ω p0 n with the fluid at the closure pressure
-                // p0 = −tn where it acts (notch, perforation): zero normal effective traction.
-                let tn_eff = tn * (1.0 - omega0[e]);
+                // effective traction T' = σ0·n + p n with the fluid at the closure pressure
+                // p = −tn where it acts (notch, perforation: zero normal effective traction)
+                // and the initial pore pressure p_m0 on dry faces (effective stress)
+                let pm0 = g.np1[q][0] * pe[0] + g.np1[q][1] * pe[1];
+                let tn_eff = (tn + pm0) * (1.0 - omega0[e]);
+                if let Some(l) = law.filter(|_| pore_on_faces && hist0.damage[e][q] < 1.0) {
+                    let st = l.at(&strength, e).sigma_t;
+                    if tn_eff >= st {
+                        return Err(cerr(format!(
+                            "pore_pressure.initial: the initial pore pressure {:.3} MPa at ({:.3}, {:.3}) exceeds the closure stress {:.3} MPa plus the tensile strength {:.3} MPa on path '{}': with the pore pressure on the faces (cohesive.effective_stress, default true) the rock would be broken at t = 0",
+                            pm0 * 1e-6,
+                            g.x[q][0],
+                            g.x[q][1],
+                            -tn * 1e-6,
+                            st * 1e-6,
+                            mesh.interfaces.paths[mesh.interfaces.elements[e].path]
+                        )));
+                    }
+                }
                 g.delta_init[q] = law.map_or([ts / k_law, tn_eff / k_law], |l| {
                     l.at(&strength, e)
                         .initial_opening(ts, tn_eff, hist0.damage[e][q])
                 });
                 // the front-jump estimate concerns the path the fracture follows: the lines
                 // where there are any (a fracturable region has edges in every direction)
+                // (on dry faces the load jumps from p_f ≈ −tn to p_m0)
                 if mesh.interfaces.on_line(e) || mesh.interfaces.n_lines == 0 {
-                    closure_max = closure_max.max(-tn);
+                    closure_max = closure_max.max(-tn - pm0);
                 }
             }
         }
@@ -855,6 +881,19 @@ impl Model {
                 geo: geo.clone(),
                 law: l,
                 strength: strength.clone(),
+            }));
+        }
+        if pore_on_faces {
+            let pm = mesh
+                .interfaces
+                .elements
+                .iter()
+                .map(|ie| [0, 1].map(|k| pm_var_of_node[ie.minus[k]]))
+                .collect();
+            terms.push(Box::new(PorePressureOnFaces {
+                geo: geo.clone(),
+                pm,
+                perforated: perforated.clone(),
             }));
         }
         let mut storage = None;

@@ -380,21 +380,63 @@ fn boundary_layer_leakoff_matches_finite_differences() {
     );
 }
 
+/// u = 0 with the in-situ stress, interfaces carrying σ0·n: residual zero to round-off. With a
+/// poroelastic matrix (P2 only: Taylor–Hood) the dry interfaces carry the effective traction
+/// σ0·n + p_m0 n, the pore pressure on their faces the rest; gravity along the path makes p_m0
+/// vary along it (3 MPa + 0.5 MPa/m · x,
+/// under the closure stress of 5 MPa), and the notch is wet at the closure pressure.
 #[test]
 fn initial_state_is_in_equilibrium() {
-    // u = 0 with the in-situ stress, interfaces carrying σ0·n: residual zero to round-off.
-    for order in [1, 2] {
-        // no notch: a broken, frictionless notch could not carry the in-situ shear of the inclined
-        // stress (azimuth 20°) and would rightly slip.
-        let m = model(order, "", &["fracture.initial_length=0"]);
+    let poro = [
+        "rock.permeability=1e-15",
+        "rock.biot_coefficient=0.8",
+        "rock.biot_modulus=1e10",
+        "pore_pressure.initial=3e6",
+        "pore_pressure.gravity=[500, 0]",
+        "stress.shmax_azimuth_deg=0",
+        "leakoff.model=coupled",
+    ];
+    let with = |extra: &[&'static str]| {
+        let mut v = poro.to_vec();
+        v.extend_from_slice(extra);
+        v
+    };
+    let scenes: [(usize, Vec<&str>); 5] = [
+        // no notch: a broken, frictionless notch could not carry the in-situ shear of the
+        // inclined stress (azimuth 20°) and would rightly slip.
+        (1, vec!["fracture.initial_length=0"]),
+        (2, vec!["fracture.initial_length=0"]),
+        (2, poro.to_vec()),
+        (2, with(&["cohesive.effective_stress=false"])),
+        (2, with(&["fracture.initial_length=0"])),
+    ];
+    for (order, sets) in scenes {
+        let m = model(order, "", &sets);
+        if sets.len() > 1 && !sets.contains(&"cohesive.effective_stress=false") {
+            assert!(m.terms.iter().any(|t| t.name() == "pore_pressure_on_faces"));
+        }
         let mut asm = monofrac::assembly::Assembler::new(&m.terms, &m.dofs);
         let t_wet = m.hist0.t_wet.clone();
+        // the fluid covers the broken notch (the solver's front tracking gives the whole of a
+        // fully broken element)
+        let mut hist = m.hist0.clone();
+        hist.wet_cover = hist
+            .damage
+            .iter()
+            .map(|d| {
+                if d[0] >= 1.0 {
+                    [-1.0, 1.0]
+                } else {
+                    [1.0, -1.0]
+                }
+            })
+            .collect();
         let ctx = Ctx {
             x: &m.x0,
             x_old: &m.x0,
             t: 1e-3,
             dt: 1e-3,
-            hist: &m.hist0,
+            hist: &hist,
             wet: &m.hydraulic,
             pnode_wet: &m.pnode_hydraulic,
             t_wet: &t_wet,
@@ -411,7 +453,7 @@ fn initial_state_is_in_equilibrium() {
         }
         assert!(
             worst < 1e-10,
-            "order {order}: initial momentum residual {worst:.3e}"
+            "order {order}, {sets:?}: initial momentum residual {worst:.3e}"
         );
     }
 }

@@ -406,6 +406,12 @@ pub struct Cohesive {
     /// Width g (m) of the C¹ rounding of a damaged interface's contact at zero opening,
     /// default 0 (sharp penalty): a closed crack penetrates by σ/k + g/2.
     pub contact_smoothing: Option<f64>,
+    /// In a scene with matrix flow: whether the matrix pore pressure p_m acts on the faces of
+    /// dry interfaces (intact, or broken but not reached by the fracturing fluid), so that the
+    /// law acts on the effective traction T + p_m n. Default true. false: the law of a dry
+    /// interface acts on the total traction (the pore pressure does not lower the confinement
+    /// the rock must overcome to break; for comparison). No effect without matrix flow.
+    pub effective_stress: Option<bool>,
 }
 
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]

@@ -11,6 +11,7 @@
 //! | boundary traction | u | — | [`traction`] |
 //! | cohesive interface (damage, contact) | u | u | [`cohesive`] |
 //! | fluid pressure on crack faces | u | p_f | [`frac_pressure`] |
+//! | matrix pore pressure on dry interface faces (effective stress) | u | p_m | [`pore_faces`] |
 //! | fluid storage in the fracture | p_f | u, p_f | [`frac_storage`] |
 //! | cubic-law fracture flow | p_f | u, p_f | [`frac_flow`] |
 //! | point injection (one point, or clusters with an equal split) | p_f | — | [`injection`] |
@@ -30,6 +31,7 @@ pub mod frac_storage;
 pub mod geometry;
 pub mod injection;
 pub mod leakoff;
+pub mod pore_faces;
 pub mod poro;
 pub mod stress_div;
 pub mod traction;
