@@ -2,15 +2,17 @@
 // the origin, inside an unstructured fracturable zone [-Lz, Lz] x [-bz, bz] (interfaces on every
 // internal edge: the wings choose their paths), full model (no symmetry: the inclined notch has
 // none), square domain of half-width R with clamped far boundaries. Used by
-// cases/reorientation.toml.
+// cases/reorientation.toml (defaults: meshes/reorientation.msh, a notch of one element per side)
+// and, with -setnumber Lz 0.6 -setnumber bz 0.4, by tests/reorientation.rs
+// (meshes/reorientation_small.msh).
 //
 // Parameters (override on the gmsh command line with -setnumber NAME VALUE):
 If (!Exists(R))  R  = 100;   EndIf  // domain half-size (m)
-If (!Exists(Lz)) Lz = 3;     EndIf  // half-length of the fracturable zone (m)
-If (!Exists(bz)) bz = 1.2;   EndIf  // half-width of the fracturable zone (m)
-If (!Exists(a))  a  = 0.5;   EndIf  // notch half-length (m)
+If (!Exists(Lz)) Lz = 1.5;   EndIf  // half-length of the fracturable zone (m)
+If (!Exists(bz)) bz = 0.75;  EndIf  // half-width of the fracturable zone (m)
+If (!Exists(a))  a  = 0.1;   EndIf  // notch half-length (m)
 If (!Exists(th)) th = 45;    EndIf  // notch angle to the x axis (degrees)
-If (!Exists(hf)) hf = 0.15;  EndIf  // element size in the zone (m)
+If (!Exists(hf)) hf = 0.1;   EndIf  // element size in the zone (m)
 If (!Exists(hc)) hc = 25;    EndIf  // element size at the far boundary (m)
 If (!Exists(gr)) gr = 0.5;   EndIf  // size grows by about this fraction of the distance
 

@@ -78,6 +78,12 @@ pub struct FractureMetrics {
     /// Each cluster's fracture (scenes with several clusters; empty with one).
     #[serde(default)]
     pub clusters: Vec<ClusterMetrics>,
+    /// Scenes with one injection point on a prescribed notch inside a fracturable region: the
+    /// angle (degrees) by which the wings, over their first notch length beyond the notch, are
+    /// turned from the notch towards S_Hmax ([`wing_turn_deg`]); unset where no wing has left
+    /// the notch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wing_turn_deg: Option<f64>,
 }
 
 /// Metrics of one cluster's fracture.
@@ -156,6 +162,14 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     }
     if model.clusters.len() == 1 {
         cluster_metrics(model, x, h, &broken, 0, &mut m);
+        let ifs = &model.mesh.interfaces;
+        if ifs.n_lines > 0 && (0..ne).any(|e| !ifs.on_line(e)) {
+            let notch: f64 = (0..ne)
+                .filter(|&e| ifs.on_line(e))
+                .map(|e| geo.elems[e].length)
+                .sum();
+            m.wing_turn_deg = wing_turn_deg(model, h, notch);
+        }
         return m;
     }
     // several clusters: each fracture's own metrics; the network-wide fields are those of the
@@ -448,4 +462,77 @@ fn broken_paths(
     let az = model.case.stress.shmax_azimuth_deg;
     let d = (chord - az).rem_euclid(180.0);
     m.final_angle_to_shmax_deg = d.min(180.0 - d);
+}
+
+/// How sharply the wings of a fracture started from an inclined notch turn towards S_Hmax
+/// (issue #4, verification (b)): for each side of the notch (the prescribed lines, which must
+/// pass through the injection point), the chord from the notch's broken end to the farthest
+/// broken point off the notch within `reach` (m) of that end, and the angle (degrees) by which
+/// it is turned from the notch's direction towards S_Hmax: 0 when the wing goes on along the
+/// notch, the notch's angle to S_Hmax when it runs along S_Hmax, more when it overshoots (a
+/// wing crack from a slipping notch), negative when it turns away. The mean over the sides that
+/// have a wing; `None` when no wing has left the notch. Measuring within a fixed reach makes
+/// wings of different lengths comparable (the chord to the tip of a curving wing turns further
+/// the longer the wing).
+pub fn wing_turn_deg(model: &Model, h: &History, reach: f64) -> Option<f64> {
+    let geo = &model.geo;
+    let ifs = &model.mesh.interfaces;
+    let ip = model.clusters.first()?;
+    let o = model.mesh.nodes[ifs.pnode_base[ip.pnode]];
+    let broken = |e: usize| failure(h, e, geo.elems[e].npt) != Failure::Intact;
+    // the notch direction: the tangent of a prescribed-line element
+    let dir = (0..geo.elems.len())
+        .find(|&e| ifs.on_line(e))
+        .map(|e| geo.elems[e].s[0])?;
+    let side = |p: [f64; 2]| (p[0] - o[0]) * dir[0] + (p[1] - o[1]) * dir[1];
+    let dist = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let ends = |e: usize| {
+        let g = &geo.elems[e];
+        [g.x[0], g.x[1]]
+    };
+    // a line's angle to S_Hmax in (−90°, 90°]
+    let az = model.case.stress.shmax_azimuth_deg;
+    let line_angle = |v: [f64; 2]| {
+        let a = (v[1].atan2(v[0]).to_degrees() - az).rem_euclid(180.0);
+        if a > 90.0 {
+            a - 180.0
+        } else {
+            a
+        }
+    };
+    let notch = line_angle(dir);
+    let mut turns = Vec::new();
+    for sgn in [1.0, -1.0] {
+        // the notch's broken end on this side: the farthest broken line point from the origin
+        let mut end = o;
+        for e in (0..geo.elems.len()).filter(|&e| ifs.on_line(e) && broken(e)) {
+            for p in ends(e) {
+                if sgn * side(p) > sgn * side(end) {
+                    end = p;
+                }
+            }
+        }
+        let mut far: Option<[f64; 2]> = None;
+        for e in (0..geo.elems.len()).filter(|&e| !ifs.on_line(e) && broken(e)) {
+            for p in ends(e) {
+                let d = dist(p, end);
+                if sgn * side(p) >= 0.0
+                    && d <= reach
+                    && far.is_none_or(|f: [f64; 2]| d > dist(f, end))
+                {
+                    far = Some(p);
+                }
+            }
+        }
+        if let Some(f) = far {
+            let w = line_angle([f[0] - end[0], f[1] - end[1]]);
+            // rotation from the notch towards S_Hmax (the sign of the notch's angle)
+            turns.push((notch - w) * notch.signum());
+        }
+    }
+    if turns.is_empty() {
+        None
+    } else {
+        Some(turns.iter().sum::<f64>() / turns.len() as f64)
+    }
 }

@@ -197,6 +197,7 @@ pub fn verify_command(
         "kgd-free" | "kgd_free" => vec!["kgd_free"],
         "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
         "kgd-leakoff" | "kgd_leakoff" => vec!["kgd_leakoff"],
+        "reorientation" => return verify_reorientation(cases, out, sets),
         "terzaghi" | "mandel" | "poro" => {
             let names: Vec<&str> = if which == "poro" {
                 vec!["terzaghi", "mandel"]
@@ -221,7 +222,7 @@ pub fn verify_command(
             return Err((
                 2,
                 format!(
-                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-free, kgd-viscosity, kgd-leakoff, terzaghi, mandel, poro)"
+                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-free, kgd-viscosity, kgd-leakoff, reorientation, terzaghi, mandel, poro)"
                 ),
             ));
         }
@@ -311,4 +312,138 @@ pub fn verify_command(
             format!("verification targets missed: {}", failed.join("; ")),
         ))
     }
+}
+
+/// Stress differences of `monofrac verify reorientation` (Pa, S_Hmax − S_hmin).
+pub const REORIENTATION_DS: [f64; 3] = [0.5e6, 2e6, 10e6];
+
+/// One point of the reorientation ladder.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ReorientationRow {
+    pub stress_difference_pa: f64,
+    pub wing_turn_deg: Option<f64>,
+    pub final_angle_to_shmax_deg: f64,
+    pub network_length_m: f64,
+    pub branch_count: usize,
+    pub tensile_failures: usize,
+    pub shear_failures: usize,
+    pub steps: usize,
+    pub newton_iterations: usize,
+    pub wall_time_s: f64,
+}
+
+/// Runs `cases/reorientation.toml` (with `sets`) at each stress difference of `ds` (S_hmin
+/// kept) into `out/ds_<MPa>`, and returns the rows.
+pub fn reorientation_ladder(
+    case_path: &Path,
+    out: &Path,
+    sets: &[String],
+    ds: &[f64],
+    quiet: bool,
+) -> Result<Vec<ReorientationRow>, (i32, String)> {
+    let case = Case::load(case_path, sets).map_err(|e| (2, e.to_string()))?;
+    let sh = case.stress.shmin_compressive;
+    let mut rows = Vec::new();
+    for &d in ds {
+        let mut s = sets.to_vec();
+        s.push(format!("stress.shmax_compressive={}", sh + d));
+        let dir = out.join(format!("ds_{}", d * 1e-6));
+        let res = crate::run::run_case(
+            case_path,
+            &s,
+            &dir,
+            &RunOptions {
+                quiet,
+                ..Default::default()
+            },
+        )
+        .map_err(|e| (e.exit_code(), e.to_string()))?;
+        let fm = &res.summary.final_metrics;
+        rows.push(ReorientationRow {
+            stress_difference_pa: d,
+            wing_turn_deg: fm.wing_turn_deg,
+            final_angle_to_shmax_deg: fm.final_angle_to_shmax_deg,
+            network_length_m: fm.network_length_m,
+            branch_count: fm.branch_count,
+            tensile_failures: fm.tensile_failures,
+            shear_failures: fm.shear_failures,
+            steps: res.summary.counters.steps,
+            newton_iterations: res.summary.counters.newton_iterations,
+            wall_time_s: res.summary.wall_time_s,
+        });
+    }
+    Ok(rows)
+}
+
+/// `monofrac verify reorientation`: a fracture started from a notch at an angle to S_Hmax
+/// turns towards S_Hmax, the more sharply the larger S_Hmax − S_hmin. PASS when every wing
+/// turns towards S_Hmax (a positive turn from the notch direction over the first notch length
+/// beyond the notch, [`crate::metrics::wing_turn_deg`]) and the turn grows strictly with the
+/// stress difference.
+fn verify_reorientation(cases: &Path, out: &Path, sets: &[String]) -> Result<(), (i32, String)> {
+    let path = cases.join("reorientation.toml");
+    let dir = out.join("reorientation");
+    let rows = reorientation_ladder(&path, &dir, sets, &REORIENTATION_DS, false)?;
+    let mut t = String::from(
+        "| S_Hmax − S_hmin (MPa) | wing turn from the notch (°) | final angle (°) | network (m) | branches | tensile / shear | steps | Newton it | wall (s) |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in &rows {
+        t += &format!(
+            "| {:.0} | {} | {:.1} | {:.2} | {} | {} / {} | {} | {} | {:.0} |\n",
+            r.stress_difference_pa * 1e-6,
+            r.wing_turn_deg
+                .map_or("—".to_string(), |a| format!("{a:.1}")),
+            r.final_angle_to_shmax_deg,
+            r.network_length_m,
+            r.branch_count,
+            r.tensile_failures,
+            r.shear_failures,
+            r.steps,
+            r.newton_iterations,
+            r.wall_time_s
+        );
+    }
+    println!("\n## reorientation ({})\n{t}", path.display());
+    std::fs::create_dir_all(&dir).map_err(|e| (4, format!("{}: {e}", dir.display())))?;
+    std::fs::write(dir.join("verification.md"), &t)
+        .map_err(|e| (4, format!("{}: {e}", dir.display())))?;
+    let json = serde_json::to_string_pretty(&rows).unwrap_or_default();
+    std::fs::write(dir.join("verification.json"), json)
+        .map_err(|e| (4, format!("{}: {e}", dir.display())))?;
+    let a: Vec<f64> = rows
+        .iter()
+        .map(|r| r.wing_turn_deg.unwrap_or(f64::NAN))
+        .collect();
+    let notch = notch_angle_deg(&path, sets)?;
+    let turns = a.iter().all(|&x| x > 0.0);
+    let sharper = a.windows(2).all(|w| w[1] > w[0]);
+    println!(
+        "notch at {notch:.1}° to S_Hmax (a turn of {notch:.1}° aligns a wing with S_Hmax); wings turn towards S_Hmax: {}; more sharply as the stress difference grows: {}",
+        if turns { "PASS" } else { "FAIL" },
+        if sharper { "PASS" } else { "FAIL" }
+    );
+    if turns && sharper {
+        Ok(())
+    } else {
+        Err((
+            1,
+            format!(
+                "verification targets missed: reorientation wing turns {a:?} (notch {notch:.1}°)"
+            ),
+        ))
+    }
+}
+
+/// Angle (degrees, 0…90) between S_Hmax and the case's prescribed notch.
+fn notch_angle_deg(path: &Path, sets: &[String]) -> Result<f64, (i32, String)> {
+    let case = Case::load(path, sets).map_err(|e| (2, e.to_string()))?;
+    let az = case.stress.shmax_azimuth_deg;
+    let m = crate::model::Model::new(case).map_err(|e| (2, e.to_string()))?;
+    let ifs = &m.mesh.interfaces;
+    let e = (0..m.geo.elems.len())
+        .find(|&e| ifs.on_line(e))
+        .ok_or((2, format!("{}: no prescribed notch line", path.display())))?;
+    let s = m.geo.elems[e].s[0];
+    let a = (s[1].atan2(s[0]).to_degrees() - az).rem_euclid(180.0);
+    Ok(a.min(180.0 - a))
 }

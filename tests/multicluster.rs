@@ -247,8 +247,11 @@ fn the_network_grows_with_the_pump_rate() {
 }
 
 /// Free paths (cases/multicluster_free.toml on its coarse mesh, h = 2 m, the first 6 s, with the
-/// equal split so that every cluster is fed): every cluster's fracture breaks beyond its 2 m notch into the fracturable zone (its broken tip at
-/// least half an element past the notch), the outer fractures mirror each other (within one
+/// equal split so that every cluster is fed; poroelastic matrix with coupled leak-off and the
+/// pore pressure on the dry interfaces' faces): every cluster's fracture breaks beyond its 2 m
+/// notch into the fracturable zone (its broken tip at least half an element past the notch;
+/// measured half-lengths 4.03, 3.13, 4.04 m; with the law on the total traction the middle one
+/// had not left its notch after 6 s), the outer fractures mirror each other (within one
 /// element: the mesh is not exactly symmetric), the mass balance closes. The run itself checks
 /// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
 /// from the start they would leave their pressures floating (a singular first step).
