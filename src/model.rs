@@ -761,6 +761,25 @@ impl Model {
                     }
                 }
             }
+            // the fluid of the notch and perforation starts at its closure stress: a pore
+            // pressure above it drives matrix fluid into the fracture from t = 0
+            if has_pm && case.leakoff.model == LeakoffModel::Coupled {
+                let excess = (0..ne)
+                    .filter(|&e| hist0.wet[e])
+                    .flat_map(|e| {
+                        let pe = pm_ends(e);
+                        let pn = geo.elems[e].pnodes;
+                        [0, 1].map(|k| (pe[k] - x0[2 * n_nodes + pn[k]], pe[k]))
+                    })
+                    .max_by(|a, b| a.0.total_cmp(&b.0));
+                if let Some((d, pm0)) = excess.filter(|d| d.0 > 0.0) {
+                    warnings.push(format!(
+                        "pore_pressure.initial: the pore pressure {:.3} MPa exceeds by {:.3} MPa the fluid pressure the notch and perforation start at (their closure stress): the matrix flows into the fracture from t = 0, and a closed notch fed so may show a two-node pressure bump (docs/stability.md)",
+                        pm0 * 1e-6,
+                        d * 1e-6
+                    ));
+                }
+            }
         }
         let geo = Arc::new(geo);
 

@@ -64,6 +64,7 @@ const KL: &str = "cases/kgd_leakoff.toml";
 const T: &str = "cases/terzaghi.toml";
 const MD: &str = "cases/mandel.toml";
 const F: &str = "cases/kgd_free.toml";
+const R: &str = "cases/reorientation.toml";
 
 fn sets(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
@@ -97,6 +98,11 @@ fn quick_sets(case: &str) -> Vec<String> {
             "time.end=1.0",
             "time.output_times=[1.0]",
             "verify.times=[1.0]",
+        ]),
+        R => sets(&[
+            "mesh.file=\"../meshes/reorientation_small.msh\"",
+            "time.end=0.8",
+            "time.output_times=[0.8]",
         ]),
         MD => sets(&[
             "mesh.file=\"../meshes/mandel_coarse.msh\"",
@@ -353,6 +359,26 @@ pub fn scenes() -> Vec<Scene> {
             "coupled leak-off, Poisson 0.495",
             K,
             [coupled("1e-18"), sets(&["rock.poisson_ratio=0.495"])].concat(),
+        ),
+        s(
+            "pore-near-closure",
+            "pore pressure 2.9 MPa on the faces of intact interfaces under 3 MPa closure (0.1 MPa effective compression at rest), coupled leak-off",
+            K,
+            [
+                coupled("1e-17"),
+                sets(&[
+                    "stress.shmin_compressive=3e6",
+                    "stress.shmax_compressive=3e6",
+                    "pore_pressure.initial=2.9e6",
+                ]),
+            ]
+            .concat(),
+        ),
+        s(
+            "reorientation",
+            "45° notch in a fracturable zone, S_Hmax − S_hmin = 2 MPa: the notch slips, its wings kink towards S_Hmax",
+            R,
+            Vec::new(),
         ),
     ];
     v.push(Scene {
