@@ -389,7 +389,7 @@ fn verify_reorientation(cases: &Path, out: &Path, sets: &[String]) -> Result<(),
     );
     for r in &rows {
         t += &format!(
-            "| {:.0} | {} | {:.1} | {:.2} | {} | {} / {} | {} | {} | {:.0} |\n",
+            "| {:.1} | {} | {:.1} | {:.2} | {} | {} / {} | {} | {} | {:.0} |\n",
             r.stress_difference_pa * 1e-6,
             r.wing_turn_deg
                 .map_or("—".to_string(), |a| format!("{a:.1}")),
