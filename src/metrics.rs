@@ -95,6 +95,12 @@ pub struct ClusterMetrics {
     pub length_m: f64,
     /// Half-length along the fracture from the cluster (modelled wing), m.
     pub half_length_m: f64,
+    /// Cohesive-tip distance along the fracture from the cluster (modelled wing): the farthest
+    /// damaged point connected to it, m. Beside the broken length it shows a fracture that is
+    /// open and carrying fluid in a long process zone before it separates (a confined middle
+    /// fracture).
+    #[serde(default)]
+    pub tip_length_m: f64,
     pub inlet_pressure_pa: f64,
     pub net_pressure_pa: f64,
     pub inlet_aperture_m: f64,
@@ -191,6 +197,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
             name: ip.name.clone(),
             length_m: mc.connected_length_m / share,
             half_length_m: mc.half_length_m,
+            tip_length_m: mc.tip_length_m,
             inlet_pressure_pa: mc.inlet_pressure_pa,
             net_pressure_pa: mc.net_pressure_pa,
             inlet_aperture_m: mc.inlet_aperture_m,

@@ -250,6 +250,9 @@ pub fn extra_columns(m: &Model) -> Vec<String> {
             for c in &m.clusters {
                 v.push(format!("net_pressure_pa_{}", c.name));
             }
+            for c in &m.clusters {
+                v.push(format!("tip_m_{}", c.name));
+            }
         }
         if m.wellbore.is_some() {
             v.push("wellbore_pressure_pa".into());
@@ -294,6 +297,7 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetric
         if m.clusters.len() > 1 {
             v.extend(met.clusters.iter().map(|c| c.inlet_aperture_m));
             v.extend(met.clusters.iter().map(|c| c.net_pressure_pa));
+            v.extend(met.clusters.iter().map(|c| c.tip_length_m));
         }
         if let Some(wb) = &m.wellbore {
             v.push(sim.x[wb.pw_var]);
