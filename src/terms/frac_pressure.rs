@@ -18,7 +18,7 @@
 
 use std::sync::Arc;
 
-use super::{Ctx, InterfaceGeometry, Term};
+use super::{Ctx, IfaceGeom, InterfaceGeometry, Term};
 use crate::fem::{line_shape, LINE_GAUSS3};
 
 pub struct FracturePressure {
@@ -50,44 +50,53 @@ impl Term for FracturePressure {
     fn is_active(&self, e: usize, ctx: &Ctx) -> bool {
         ctx.wet[e]
     }
-    fn evaluate(
-        &self,
-        e: usize,
-        ctx: &Ctx,
-        _vars: &[usize],
-        r: &mut [f64],
-        mut k: Option<&mut [f64]>,
-    ) {
+    fn evaluate(&self, e: usize, ctx: &Ctx, _vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>) {
         let g = &self.geo.elems[e];
         let [lo, hi] = self.cover(e, ctx.hist);
         if lo >= hi {
             return;
         }
-        let npt = g.npt;
-        let order = npt - 1;
-        let m = 4 * npt + 2;
-        let (pa, pb) = (4 * npt, 4 * npt + 1);
-        let n = g.n[if npt == 3 { 2 } else { 0 }];
         let base = 2 * self.geo.n_nodes;
-        let (p0, p1) = (ctx.x[base + g.pnodes[0]], ctx.x[base + g.pnodes[1]]);
-        // straight element: ds = (length / 2) dξ; sub-interval [lo, hi] mapped to [−1, 1]
-        let jac = 0.5 * g.length * 0.5 * (hi - lo);
-        for &(xg, wg) in &LINE_GAUSS3 {
-            let xi = 0.5 * (lo + hi) + 0.5 * (hi - lo) * xg;
-            let (nv, _) = line_shape(order, xi);
-            let np = [0.5 * (1.0 - xi), 0.5 * (1.0 + xi)];
-            let p = np[0] * p0 + np[1] * p1;
-            let w = wg * jac;
-            for q in 0..npt {
-                let (ip, im) = (2 * q, 2 * npt + 2 * q);
-                for a in 0..2 {
-                    r[ip + a] -= w * nv[q] * p * n[a];
-                    r[im + a] += w * nv[q] * p * n[a];
-                    if let Some(k) = k.as_deref_mut() {
-                        for (col, pv) in [(pa, np[0]), (pb, np[1])] {
-                            k[(ip + a) * m + col] -= w * nv[q] * pv * n[a];
-                            k[(im + a) * m + col] += w * nv[q] * pv * n[a];
-                        }
+        let p = [ctx.x[base + g.pnodes[0]], ctx.x[base + g.pnodes[1]]];
+        pressure_on_faces(g, [lo, hi], p, r, k);
+    }
+}
+
+/// The load of a fluid pressure, P1 between the end values `p`, on both faces of element `g`
+/// over its part `[lo, hi]` (ξ ∈ [−1, 1]): `−∫ p N_i n` on the plus face, `+∫` on the minus
+/// face, in the local layout of [`InterfaceGeometry::vars`] with the two pressures last (the
+/// columns of `k`). Three Gauss points on the part: exact for P1 pressure × P2 shape on a
+/// straight element. Shared by the fracture pressure and the pore pressure on dry faces
+/// ([`super::pore_faces`]).
+pub(crate) fn pressure_on_faces(
+    g: &IfaceGeom,
+    [lo, hi]: [f64; 2],
+    p: [f64; 2],
+    r: &mut [f64],
+    mut k: Option<&mut [f64]>,
+) {
+    let npt = g.npt;
+    let order = npt - 1;
+    let m = 4 * npt + 2;
+    let (pa, pb) = (4 * npt, 4 * npt + 1);
+    let n = g.n[if npt == 3 { 2 } else { 0 }];
+    // straight element: ds = (length / 2) dξ; sub-interval [lo, hi] mapped to [−1, 1]
+    let jac = 0.5 * g.length * 0.5 * (hi - lo);
+    for &(xg, wg) in &LINE_GAUSS3 {
+        let xi = 0.5 * (lo + hi) + 0.5 * (hi - lo) * xg;
+        let (nv, _) = line_shape(order, xi);
+        let np = [0.5 * (1.0 - xi), 0.5 * (1.0 + xi)];
+        let pv = np[0] * p[0] + np[1] * p[1];
+        let w = wg * jac;
+        for q in 0..npt {
+            let (ip, im) = (2 * q, 2 * npt + 2 * q);
+            for a in 0..2 {
+                r[ip + a] -= w * nv[q] * pv * n[a];
+                r[im + a] += w * nv[q] * pv * n[a];
+                if let Some(k) = k.as_deref_mut() {
+                    for (col, s) in [(pa, np[0]), (pb, np[1])] {
+                        k[(ip + a) * m + col] -= w * nv[q] * s * n[a];
+                        k[(im + a) * m + col] += w * nv[q] * s * n[a];
                     }
                 }
             }
