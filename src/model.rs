@@ -902,6 +902,7 @@ impl Model {
                 strength: strength.clone(),
             }));
         }
+        let perforated = Arc::new(perforated);
         if pore_on_faces {
             let pm = mesh
                 .interfaces

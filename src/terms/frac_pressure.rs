@@ -24,16 +24,20 @@ use crate::fem::{line_shape, LINE_GAUSS3};
 pub struct FracturePressure {
     pub geo: Arc<InterfaceGeometry>,
     /// Elements with ω = 1 whatever their damage (opened by the perforation).
-    pub perforated: Vec<bool>,
+    pub perforated: Arc<Vec<bool>>,
 }
 
-impl FracturePressure {
-    /// Wetted part `[lo, hi]` of element `e` in ξ ∈ [−1, 1] (empty when `lo ≥ hi`).
-    pub fn cover(&self, e: usize, hist: &super::History) -> [f64; 2] {
-        if self.perforated[e] {
-            return [-1.0, 1.0];
-        }
-        hist.wet_cover.get(e).copied().unwrap_or([1.0, -1.0])
+/// Wetted part `[lo, hi]` of element `e` in ξ ∈ [−1, 1] (empty when `lo ≥ hi`): nothing off
+/// the network connected to an injection point, the whole element where the perforation opens
+/// it, else the damaged part the solver's front tracking found. The one definition of where
+/// p_f acts; the pore pressure on dry faces ([`super::pore_faces`]) acts on the rest.
+pub(crate) fn wet_part(perforated: &[bool], e: usize, ctx: &Ctx) -> [f64; 2] {
+    if !ctx.wet.get(e).copied().unwrap_or(false) {
+        [1.0, -1.0]
+    } else if perforated[e] {
+        [-1.0, 1.0]
+    } else {
+        ctx.hist.wet_cover.get(e).copied().unwrap_or([1.0, -1.0])
     }
 }
 
@@ -52,7 +56,7 @@ impl Term for FracturePressure {
     }
     fn evaluate(&self, e: usize, ctx: &Ctx, _vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>) {
         let g = &self.geo.elems[e];
-        let [lo, hi] = self.cover(e, ctx.hist);
+        let [lo, hi] = wet_part(&self.perforated, e, ctx);
         if lo >= hi {
             return;
         }

@@ -18,7 +18,7 @@
 
 use std::sync::Arc;
 
-use super::frac_pressure::pressure_on_faces;
+use super::frac_pressure::{pressure_on_faces, wet_part};
 use super::{Ctx, InterfaceGeometry, Term};
 
 pub struct PorePressureOnFaces {
@@ -26,25 +26,19 @@ pub struct PorePressureOnFaces {
     /// p_m variables of each element's two end (vertex) nodes, in the order of its pressure
     /// nodes (`a`, `b`).
     pub pm: Vec<[usize; 2]>,
-    /// Elements with ω = 1 whatever their damage (opened by the perforation).
-    pub perforated: Vec<bool>,
+    /// Elements with ω = 1 whatever their damage (shared with [`super::frac_pressure`]).
+    pub perforated: Arc<Vec<bool>>,
 }
 
 impl PorePressureOnFaces {
-    /// Dry sub-intervals of element `e` (at most two; empty ones have `lo ≥ hi`).
+    /// Dry sub-intervals of element `e`, the complement of [`wet_part`] (at most two; empty
+    /// ones have `lo ≥ hi`).
     fn dry_parts(&self, e: usize, ctx: &Ctx) -> [[f64; 2]; 2] {
-        if self.perforated[e] {
-            return [[1.0, -1.0]; 2];
-        }
-        let wet = if ctx.wet.get(e).copied().unwrap_or(false) {
-            ctx.hist.wet_cover.get(e).copied().unwrap_or([1.0, -1.0])
-        } else {
-            [1.0, -1.0]
-        };
-        if wet[0] >= wet[1] {
+        let [lo, hi] = wet_part(&self.perforated, e, ctx);
+        if lo >= hi {
             [[-1.0, 1.0], [1.0, -1.0]]
         } else {
-            [[-1.0, wet[0]], [wet[1], 1.0]]
+            [[-1.0, lo], [hi, 1.0]]
         }
     }
 }
@@ -59,9 +53,6 @@ impl Term for PorePressureOnFaces {
     fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
         self.geo.vars(e, false, vars);
         vars.extend_from_slice(&self.pm[e]);
-    }
-    fn is_active(&self, e: usize, _ctx: &Ctx) -> bool {
-        !self.perforated[e]
     }
     fn evaluate(
         &self,
