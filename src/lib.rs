@@ -53,6 +53,7 @@ pub mod constitutive;
 pub mod converge;
 pub mod dof;
 pub mod fem;
+pub mod insertion;
 pub mod linalg;
 pub mod mesh;
 pub mod metrics;

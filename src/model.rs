@@ -142,6 +142,10 @@ pub struct Model {
     /// Point probes, located in the mesh.
     pub probes: Vec<crate::probes::Located>,
     pub warnings: Vec<String>,
+    /// `mesh.insertion = "on_demand"` in a scene with fracturable regions.
+    pub on_demand: Option<crate::insertion::OnDemand>,
+    /// Interface elements inserted at t = 0 (all, unless on demand).
+    pub iface_on0: Vec<bool>,
 }
 
 /// Mean-1 Weibull factors of modulus `m`, one per element, from a hash of (seed, index): the
@@ -784,7 +788,35 @@ impl Model {
         let geo = Arc::new(geo);
 
         // ---- unknowns
-        let dofs = DofMap::new(n_nodes, n_pnodes, n_mnodes, n_wvars, &fixed, &ties);
+        let mut dofs = DofMap::new(n_nodes, n_pnodes, n_mnodes, n_wvars, &fixed, &ties);
+        // ---- interfaces of fracturable regions inserted on demand: tied faces until then
+        let mut iface_on0 = vec![true; ne];
+        let on_demand = if case.mesh.insertion == crate::case::Insertion::OnDemand
+            && mesh.interfaces.n_lines < mesh.interfaces.paths.len()
+        {
+            let insertable: Vec<bool> = (0..ne).map(|e| !mesh.interfaces.on_line(e)).collect();
+            for e in 0..ne {
+                iface_on0[e] =
+                    !insertable[e] || hist0.wet[e] || hist0.damage[e].iter().any(|&d| d > 0.0);
+            }
+            let od = crate::insertion::OnDemand::new(
+                &mesh,
+                insertable,
+                (case.mesh.insertion_threshold, case.mesh.insertion_rings),
+                fixed.clone(),
+                ties.clone(),
+                pore_on_faces,
+            )
+            .map_err(|m| cerr(format!("mesh.insertion = \"on_demand\": {m}")))?;
+            let (d, copies) = od.dofs(&dofs, &mesh, &iface_on0);
+            dofs = d;
+            for (v, src) in copies {
+                x0[v] = x0[src];
+            }
+            Some(od)
+        } else {
+            None
+        };
 
         // ---- materials by region
         let nreg = mesh.regions.len().max(1);
@@ -1163,6 +1195,8 @@ impl Model {
             matrix_inflow_rate,
             probes: Vec::new(),
             warnings,
+            on_demand,
+            iface_on0,
         };
         model.probes = crate::probes::locate(&model, &model.case.probes).map_err(cerr)?;
         Ok(model)

@@ -140,6 +140,9 @@ pub struct MeshInfo {
     pub nodes: usize,
     pub triangles: usize,
     pub interface_elements: usize,
+    /// Interface elements in the system at the end: all, except under `mesh.insertion =
+    /// "on_demand"` (the edges of fracturable regions reached so far, and the lines).
+    pub inserted_interface_elements: usize,
     pub pressure_nodes: usize,
     pub h_min_m: f64,
     pub h_fracture_m: f64,
@@ -764,6 +767,7 @@ fn build_summary(
             nodes: m.mesh.nodes.len(),
             triangles: m.mesh.num_cells(),
             interface_elements: m.geo.elems.len(),
+            inserted_interface_elements: sim.iface_on.iter().filter(|&&on| on).count(),
             pressure_nodes: m.dofs.n_pnodes,
             h_min_m: m.mesh.h_min(),
             h_fracture_m: m.h_frac,

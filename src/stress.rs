@@ -380,6 +380,22 @@ pub fn scenes() -> Vec<Scene> {
             R,
             Vec::new(),
         ),
+        s(
+            "reorientation-on-demand",
+            "the reorientation notch with the zone's interfaces inserted on demand (faces tied until reached)",
+            R,
+            sets(&["mesh.insertion=\"on_demand\""]),
+        ),
+        s(
+            "free-path-on-demand",
+            "the free path (coarse) with interfaces inserted on demand: unknowns renumbered as the crack goes",
+            F,
+            sets(&[
+                "mesh.file=\"../meshes/kgd_free_coarse.msh\"",
+                "cohesive.tensile_strength=0.5e6",
+                "mesh.insertion=\"on_demand\"",
+            ]),
+        ),
     ];
     v.push(Scene {
         name: "control-unstabilized",

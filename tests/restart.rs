@@ -135,6 +135,53 @@ fn restarted_kgd_with_carter_leakoff_repeats_the_uninterrupted_run() {
     assert_eq!(pvd.matches("part=\"0\"").count(), 3, "{pvd}");
 }
 
+/// Interfaces inserted on demand (the inserted set and the unknowns it ties are state): the
+/// free-path KGD on its coarse mesh, restarted after the break-out from the notch.
+#[test]
+fn restarted_on_demand_free_path_repeats_the_uninterrupted_run() {
+    let d = tmp("on_demand");
+    let a = d.join("a");
+    let sets = [
+        "mesh.file=\"../meshes/kgd_free_coarse.msh\"",
+        "mesh.insertion=\"on_demand\"",
+        "time.end=1.0",
+        "time.output_times=[1.0]",
+        "verify.times=[1.0]",
+    ];
+    ok(&run(
+        "cases/kgd_free.toml",
+        &a,
+        &sets,
+        &["--checkpoint-every", "20"],
+    ));
+    let ck = a.join("checkpoints/step_40.ckpt");
+    assert!(ck.exists(), "no checkpoint at step 40");
+    let state = monofrac::checkpoint::Checkpoint::read(&ck).unwrap().sim;
+    let inserted = state.iface_on.iter().filter(|&&on| on).count();
+    assert!(
+        inserted > 0 && inserted < state.iface_on.len(),
+        "{inserted} of {} inserted",
+        state.iface_on.len()
+    );
+    let b = d.join("b");
+    ok(&restart(&ck, &b, &[]));
+    assert_same_history(&a, &b, state.t);
+    let summary = |p: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p.join("summary.json")).unwrap()).unwrap()
+    };
+    let (sa, sb) = (summary(&a), summary(&b));
+    for k in [
+        "steps",
+        "newton_iterations",
+        "interfaces_inserted",
+        "final_metrics",
+    ] {
+        assert_eq!(sa[k], sb[k], "summary {k}");
+    }
+    let ins = "inserted_interface_elements";
+    assert_eq!(sa["mesh"][ins], sb["mesh"][ins], "summary mesh.{ins}");
+}
+
 /// Poroelastic Terzaghi (p_m unknowns, boundary-inflow ledger): restart halfway.
 #[test]
 fn restarted_terzaghi_repeats_the_uninterrupted_run() {

@@ -27,11 +27,22 @@ pub struct Assembler {
     vars: Vec<usize>,
     r_loc: Vec<f64>,
     k_loc: Vec<f64>,
+    /// Interface elements left out of every [`Term::per_interface`] term (not inserted yet).
+    skip: Vec<bool>,
 }
 
 impl Assembler {
     /// Builds the pattern of `terms` for the unknowns of `dofs`.
     pub fn new(terms: &[Box<dyn Term>], dofs: &DofMap) -> Assembler {
+        Self::with_skip(terms, dofs, Vec::new())
+    }
+
+    /// As [`Assembler::new`], leaving out interface element `e` of the per-interface terms where
+    /// `skip[e]` (absent from the pattern and never assembled).
+    pub fn with_skip(terms: &[Box<dyn Term>], dofs: &DofMap, skip: Vec<bool>) -> Assembler {
+        let skipped = |term: &dyn Term, e: usize| {
+            term.per_interface() && skip.get(e).copied().unwrap_or(false)
+        };
         let n = dofs.n_dofs();
         let mut pairs: Vec<(u32, u32)> = Vec::new();
         let mut vars = Vec::new();
@@ -40,6 +51,9 @@ impl Assembler {
                 continue;
             }
             for e in 0..term.num_elements() {
+                if skipped(term.as_ref(), e) {
+                    continue;
+                }
                 vars.clear();
                 term.element_vars(e, &mut vars);
                 for &vi in &vars {
@@ -79,7 +93,7 @@ impl Assembler {
             let mut off = Vec::with_capacity(term.num_elements());
             for e in 0..term.num_elements() {
                 off.push(slots.len());
-                if !term.has_jacobian() {
+                if !term.has_jacobian() || skipped(term.as_ref(), e) {
                     continue;
                 }
                 vars.clear();
@@ -115,6 +129,7 @@ impl Assembler {
             vars: Vec::new(),
             r_loc: Vec::new(),
             k_loc: Vec::new(),
+            skip,
         }
     }
 
@@ -139,7 +154,11 @@ impl Assembler {
         }
         for (ti, term) in terms.iter().enumerate() {
             let want_j = jacobian && term.has_jacobian();
+            let per_interface = term.per_interface() && !self.skip.is_empty();
             for e in 0..term.num_elements() {
+                if per_interface && self.skip[e] {
+                    continue;
+                }
                 if !term.is_active(e, ctx) {
                     continue;
                 }

@@ -103,6 +103,39 @@ pub struct MeshKeys {
     /// fractures choose their own paths along the mesh edges (FDEM style).
     #[serde(default)]
     pub fracturable_regions: Vec<String>,
+    /// When the interfaces of the fracturable regions enter the system: `"all"` (default) from
+    /// the start, every node of a region split once per triangle around it; `"on_demand"` each
+    /// edge when the traction the bulk puts on it reaches `insertion_threshold` of the cohesive
+    /// onset criterion (until then its faces share their unknowns: the unsplit mesh).
+    #[serde(default)]
+    pub insertion: Insertion,
+    /// Fraction (0, 1] of the onset criterion `(⟨T_n⟩/σ_t)² + (T_s/τ_max)²` (Mohr–Coulomb shear
+    /// strength in compression), evaluated on the bulk's traction, at which an edge of a
+    /// fracturable region gets its interface under `insertion = "on_demand"` (−).
+    #[serde(default = "d_insertion_threshold")]
+    pub insertion_threshold: f64,
+    /// Under `insertion = "on_demand"`, the edges within this many vertex rings of a damaged
+    /// interface point are inserted as well, so the neighbourhood a process zone advances into
+    /// is free to deform before any of it reaches the threshold (−).
+    #[serde(default = "d_insertion_rings")]
+    pub insertion_rings: usize,
+}
+
+fn d_insertion_threshold() -> f64 {
+    0.9
+}
+
+fn d_insertion_rings() -> usize {
+    2
+}
+
+/// When the interfaces of fracturable regions are inserted (`mesh.insertion`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Insertion {
+    #[default]
+    All,
+    OnDemand,
 }
 
 #[derive(Clone, Debug, Deserialize, Serialize)]
@@ -863,6 +896,20 @@ impl Case {
             true,
         );
         c.range("mesh.refine", self.mesh.refine as f64, 0.0, 6.0, true);
+        c.range(
+            "mesh.insertion_threshold",
+            self.mesh.insertion_threshold,
+            0.0,
+            1.0,
+            false,
+        );
+        c.range(
+            "mesh.insertion_rings",
+            self.mesh.insertion_rings as f64,
+            0.0,
+            10.0,
+            true,
+        );
         c.pos("rock.youngs_modulus", self.rock.youngs_modulus);
         c.open_range("rock.poisson_ratio", self.rock.poisson_ratio, -1.0, 0.5);
         c.pos("rock.density", self.rock.density);

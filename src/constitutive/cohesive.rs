@@ -171,6 +171,21 @@ impl CohesiveLaw {
         (dt, dm / dfm, rs2.re(), d0m, dfm)
     }
 
+    /// Onset index of a traction `(t_s, t_n)` on the intact elastic branch (tension positive):
+    /// `sqrt((⟨t_n⟩/σ_t)² + (t_s/τ)²)`, τ = τ_max, raised in compression by the friction of the
+    /// closed faces (`τ_max + tan φ (−t_n)`) as in the onset of [`CohesiveLaw::respond`]
+    /// (where δ = t/k). Damage starts at 1.
+    pub fn onset_index(&self, ts: f64, tn: f64) -> f64 {
+        let tau = if self.friction > 0.0 && tn < 0.0 {
+            self.tau_max - self.friction * tn
+        } else {
+            self.tau_max
+        };
+        let a = tn.max(0.0) / self.sigma_t;
+        let b = ts / tau;
+        (a * a + b * b).sqrt()
+    }
+
     /// Evaluates traction, consistent tangent and updated damage at `(ds, dn)` given the
     /// committed damage.
     pub fn respond(&self, ds: f64, dn: f64, d_old: f64) -> CohesiveResponse {
@@ -328,6 +343,37 @@ mod tests {
             residual_cohesion: 0.0,
             elastic_slip: 0.0,
             contact_smoothing: 0.0,
+        }
+    }
+
+    /// The onset index is 1 exactly where `respond` starts to damage a point, in tension,
+    /// shear, mixed mode and (with friction) compression.
+    #[test]
+    fn onset_index_is_one_at_the_onset_of_damage() {
+        let mut fr = law();
+        fr.friction = 0.6;
+        for l in [law(), fr] {
+            for dir in [[0.0, 1.0], [1.0, 0.0], [0.6, 0.8], [-0.7, 0.3], [1.0, -0.4]] {
+                // bisect the scale at which damage starts along the direction (δ = t/k); the
+                // bracket stays below the snap-back of the frictional compressive onset (where
+                // δ_f < δ_0 and the law gives no damage at all)
+                let dmg = |a: f64| l.respond(a * dir[0] / l.k, a * dir[1] / l.k, 0.0).damage;
+                let (mut lo, mut hi) = (0.0, 3e7);
+                assert!(dmg(hi) > 0.0, "direction {dir:?}: no damage at the bracket's end");
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if dmg(mid) > 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                let f = l.onset_index(hi * dir[0], hi * dir[1]);
+                assert!(
+                    (f - 1.0).abs() < 1e-9,
+                    "direction {dir:?}: index {f} at onset"
+                );
+            }
         }
     }
 

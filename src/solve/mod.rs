@@ -107,6 +107,12 @@ pub struct Counters {
     /// extrapolated guess (before any cut of that step).
     #[serde(default)]
     pub predictor_retries: usize,
+    /// Interfaces of fracturable regions inserted during the run (`mesh.insertion =
+    /// "on_demand"`), and the steps repeated because an edge was found past onset.
+    #[serde(default)]
+    pub interfaces_inserted: usize,
+    #[serde(default)]
+    pub insertion_repeats: usize,
 }
 
 /// What happened in one accepted step.
@@ -181,6 +187,10 @@ pub struct SimState {
     pub leaked_coupled: f64,
     pub boundary_inflow: f64,
     pub front: f64,
+    /// Inserted interface elements (`mesh.insertion = "on_demand"`; empty in checkpoints from
+    /// before it: every element then counts as inserted where its faces have separated).
+    #[serde(default)]
+    pub iface_on: Vec<bool>,
 }
 
 /// The evolving solution of a model.
@@ -225,6 +235,9 @@ pub struct Simulation {
     /// into which the fluid front can advance within a step (intact rock does not conduct).
     pub active: Vec<bool>,
     pub pnode_active: Vec<bool>,
+    /// Inserted interface elements: all, except under `mesh.insertion = "on_demand"` the edges
+    /// of fracturable regions not reached yet (their faces share their unknowns).
+    pub iface_on: Vec<bool>,
     scale_col: Vec<f64>,
     row_scale: Vec<f64>,
     /// Scaled Jacobian values of the current factorization.
@@ -261,7 +274,12 @@ impl Simulation {
     ) -> Result<Simulation, LinearSolverError> {
         let t0 = Instant::now();
         let settings = Settings::from_model(&model);
-        let assembler = Assembler::new(&model.terms, &model.dofs);
+        let skip: Vec<bool> = if model.on_demand.is_some() {
+            model.iface_on0.iter().map(|&on| !on).collect()
+        } else {
+            Vec::new()
+        };
+        let assembler = Assembler::with_skip(&model.terms, &model.dofs, skip);
         solver.set_field_layout(&model.dofs.dof_field);
         solver.analyze(assembler.n, &assembler.col_ptr, &assembler.row_idx)?;
         let scale_col = model
@@ -272,6 +290,7 @@ impl Simulation {
             .collect();
         let x = model.x0.clone();
         let hist = model.hist0.clone();
+        let iface_on = model.iface_on0.clone();
         let n = assembler.n;
         let dt = settings.dt_initial;
         let t_start = model.case.time.start;
@@ -299,12 +318,27 @@ impl Simulation {
             front: 0.0,
             active: Vec::new(),
             pnode_active: Vec::new(),
+            iface_on: Vec::new(),
             scale_col,
             row_scale: vec![1.0; n],
             factored_values: Vec::new(),
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
             debug_flags: None,
         };
+        sim.iface_on = iface_on;
+        // edges of fracturable regions that the in-situ stress alone brings to the threshold
+        if let Some(od) = &sim.model.on_demand {
+            let (due, _) = od.due(
+                &sim.model,
+                &sim.iface_on,
+                &sim.x,
+                &sim.hist.damage,
+                &sim.hist.wet,
+            );
+            if !due.is_empty() {
+                sim.insert_interfaces(&due)?;
+            }
+        }
         sim.front = sim.front_position(&sim.hist.wet.clone());
         sim.update_active();
         // fluid already stored at t = 0 (storage history and the mass balance start from it)
@@ -341,7 +375,52 @@ impl Simulation {
             leaked_coupled: self.leaked_coupled,
             boundary_inflow: self.boundary_inflow,
             front: self.front,
+            iface_on: self.iface_on.clone(),
         }
+    }
+
+    /// Inserts the interface elements `elems` (`mesh.insertion = "on_demand"`): unties their
+    /// faces, renumbers the unknowns and redoes the symbolic analysis of the new pattern.
+    pub fn insert_interfaces(&mut self, elems: &[usize]) -> Result<(), LinearSolverError> {
+        let Some(od) = &self.model.on_demand else {
+            return Ok(());
+        };
+        for &e in elems {
+            if !self.iface_on[e] {
+                self.iface_on[e] = true;
+                self.counters.interfaces_inserted += 1;
+            }
+        }
+        if self.debug {
+            eprintln!(
+                "      inserting {} interfaces at t = {:.6e} s: {:?}",
+                elems.len(),
+                self.t,
+                &elems[..elems.len().min(12)]
+            );
+        }
+        let (dofs, _) = od.dofs(&self.model.dofs, &self.model.mesh, &self.iface_on);
+        self.model.dofs = dofs;
+        let skip: Vec<bool> = self.iface_on.iter().map(|&on| !on).collect();
+        let ta = Instant::now();
+        self.assembler = Assembler::with_skip(&self.model.terms, &self.model.dofs, skip);
+        self.solver.set_field_layout(&self.model.dofs.dof_field);
+        self.solver.analyze(
+            self.assembler.n,
+            &self.assembler.col_ptr,
+            &self.assembler.row_idx,
+        )?;
+        self.timing.assembly_s += ta.elapsed().as_secs_f64();
+        self.scale_col = self
+            .model
+            .dofs
+            .dof_field
+            .iter()
+            .map(|&f| self.model.scales.unknown(f))
+            .collect();
+        self.row_scale = vec![1.0; self.assembler.n];
+        self.factored_values.clear();
+        Ok(())
     }
 
     /// Continues from a saved state; refuses one whose sizes do not fit this model.
@@ -400,6 +479,31 @@ impl Simulation {
         self.boundary_inflow = s.boundary_inflow;
         self.front = s.front;
         self.factored_values.clear();
+        if self.model.on_demand.is_some() {
+            let ne = self.iface_on.len();
+            let on: Vec<usize> = if s.iface_on.len() == ne {
+                (0..ne).filter(|&e| s.iface_on[e]).collect()
+            } else {
+                // a checkpoint without the set: the elements whose faces have separated
+                let g = &self.model.geo;
+                (0..ne)
+                    .filter(|&e| {
+                        (0..g.elems[e].npt).any(|k| {
+                            let (p, m) = (g.elems[e].plus[k], g.elems[e].minus[k]);
+                            self.x[2 * p] != self.x[2 * m] || self.x[2 * p + 1] != self.x[2 * m + 1]
+                        }) || self.hist.damage[e].iter().any(|&d| d > 0.0)
+                    })
+                    .collect()
+            };
+            // the restored counters already count these insertions
+            let counted = self.counters.interfaces_inserted;
+            self.insert_interfaces(&on).map_err(|e| e.to_string())?;
+            self.counters.interfaces_inserted = counted;
+        }
+        // the active set of the restored wetting, without the pressure a node takes when it
+        // joins the set: the checkpoint's x already holds it (re-initialising from the fresh
+        // model's set would move the restarted run off the uninterrupted one)
+        self.pnode_active.clear();
         self.update_active();
         Ok(())
     }
@@ -416,6 +520,7 @@ impl Simulation {
         let active: Vec<bool> = (0..ne)
             .map(|e| {
                 m.hydraulic[e]
+                    && self.iface_on.get(e).copied().unwrap_or(true)
                     && (m.line_hydraulic[e]
                         || self.hist.wet[e]
                         || m.geo.elems[e].pnodes.iter().any(|&p| wet_p[p]))
@@ -883,17 +988,36 @@ impl Simulation {
     /// steps as the first Newton guess) on or off.
     pub fn try_step_with(&mut self, dt: f64, predictor: bool) -> Result<StepReport, NewtonFailure> {
         let t = self.t + dt;
-        let mut x = self.x.clone();
-        if predictor && self.counters.steps > 0 && self.dt_prev > 0.0 {
-            let f = dt / self.dt_prev;
-            for (v, &d) in self.model.dofs.var_dof.iter().enumerate() {
-                if d != FIXED {
-                    x[v] += f * (self.x[v] - self.x_prev[v]);
-                }
+        let mut x = self.initial_guess(dt, predictor);
+        let mut r = self.newton(&mut x, t, dt)?;
+        let mut dmg = self.trial_damage(&x, dt);
+        // on-demand insertion: the edges around the damaged points and those the converged
+        // state brings to the threshold get their interfaces; if one is past onset the step
+        // needed it, and is repeated with it
+        let mut repeats = 0;
+        while let Some(od) = &self.model.on_demand {
+            let (due, past) = od.due(&self.model, &self.iface_on, &x, &dmg, &self.hist.wet);
+            if due.is_empty() {
+                break;
             }
+            self.insert_interfaces(&due).map_err(|e| NewtonFailure {
+                kind: FailureKind::Other,
+                reason: format!("inserting {} interfaces: {e}", due.len()),
+                res_u: r.res_u,
+                res_p: r.res_p,
+                res_m: r.res_m,
+            })?;
+            if !past || repeats >= MAX_INSERTION_REPEATS {
+                break;
+            }
+            repeats += 1;
+            self.counters.insertion_repeats += 1;
+            x = self.initial_guess(dt, predictor);
+            let it = r.iterations;
+            r = self.newton(&mut x, t, dt)?;
+            r.iterations += it;
+            dmg = self.trial_damage(&x, dt);
         }
-        let r = self.newton(&mut x, t, dt)?;
-        let dmg = self.trial_damage(&x, dt);
         let newly_wet = (0..self.hist.wet.len())
             .filter(|&e| {
                 // fresh damage only: an element damaged before this step but dry (a pre-broken
@@ -934,6 +1058,21 @@ impl Simulation {
             newly_wet,
             residual_history: r.history,
         })
+    }
+
+    /// First Newton guess of a step of `dt`: the committed state, or with `predictor` its linear
+    /// extrapolation from the last two steps.
+    fn initial_guess(&self, dt: f64, predictor: bool) -> Vec<f64> {
+        let mut x = self.x.clone();
+        if predictor && self.counters.steps > 0 && self.dt_prev > 0.0 {
+            let f = dt / self.dt_prev;
+            for (v, &d) in self.model.dofs.var_dof.iter().enumerate() {
+                if d != FIXED {
+                    x[v] += f * (self.x[v] - self.x_prev[v]);
+                }
+            }
+        }
+        x
     }
 
     fn commit(&mut self, x: Vec<f64>, dmg: Vec<[f64; 3]>, dt: f64) {
@@ -1161,6 +1300,10 @@ impl Simulation {
         Ok(())
     }
 }
+
+/// Repetitions of one step for edges found past onset after it converged (each inserts more;
+/// the set only grows, so this bounds a step's cost, not its correctness).
+const MAX_INSERTION_REPEATS: usize = 4;
 
 /// Default Newton iterations after which the wet part of the interface stops following the
 /// iterate (`solver.front_freeze_iterations`).

@@ -22,6 +22,9 @@ impl Term for Cohesive {
     fn name(&self) -> &'static str {
         "cohesive"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

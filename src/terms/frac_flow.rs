@@ -33,6 +33,9 @@ impl Term for FractureFlow {
     fn name(&self) -> &'static str {
         "fracture_flow"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

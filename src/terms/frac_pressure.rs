@@ -45,6 +45,9 @@ impl Term for FracturePressure {
     fn name(&self) -> &'static str {
         "fracture_pressure"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

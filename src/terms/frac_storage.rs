@@ -42,6 +42,9 @@ impl Term for FractureStorage {
     fn name(&self) -> &'static str {
         "fracture_storage"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

@@ -86,6 +86,9 @@ impl Term for CarterLeakoff {
     fn name(&self) -> &'static str {
         "carter_leakoff"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

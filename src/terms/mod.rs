@@ -106,6 +106,12 @@ pub trait Term: Send + Sync {
     fn is_active(&self, _e: usize, _ctx: &Ctx) -> bool {
         true
     }
+    /// True for terms whose element `e` is interface element `e`: the assembler leaves out the
+    /// interfaces not inserted yet (`mesh.insertion = "on_demand"`), whose faces share their
+    /// unknowns so that their contributions would cancel.
+    fn per_interface(&self) -> bool {
+        false
+    }
     /// Adds the residual of element `e` to `r` and, if given, its Jacobian (row-major, square,
     /// `vars.len()` wide) to `k`.
     fn evaluate(&self, e: usize, ctx: &Ctx, vars: &[usize], r: &mut [f64], k: Option<&mut [f64]>);
@@ -121,6 +127,9 @@ impl<T: Term> Term for std::sync::Arc<T> {
     }
     fn element_vars(&self, e: usize, vars: &mut Vec<usize>) {
         (**self).element_vars(e, vars)
+    }
+    fn per_interface(&self) -> bool {
+        (**self).per_interface()
     }
     fn has_jacobian(&self) -> bool {
         (**self).has_jacobian()

@@ -47,6 +47,9 @@ impl Term for PorePressureOnFaces {
     fn name(&self) -> &'static str {
         "pore_pressure_on_faces"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.geo.elems.len()
     }

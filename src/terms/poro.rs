@@ -469,6 +469,9 @@ impl Term for CoupledLeakoff {
     fn name(&self) -> &'static str {
         "coupled_leakoff"
     }
+    fn per_interface(&self) -> bool {
+        true
+    }
     fn num_elements(&self) -> usize {
         self.elems.len()
     }
