@@ -31,19 +31,8 @@
 //! sensitive to that compliance (docs/verification.md, "On-demand insertion").
 
 use crate::dof::DofMap;
-use crate::fem::tri_gradients;
+use crate::fem::TRI_REF_NODES;
 use crate::model::Model;
-
-/// Reference coordinates of the nodes of a triangle (Gmsh order: corners, then mid-sides 0–1,
-/// 1–2, 2–0).
-const REF_NODES: [[f64; 2]; 6] = [
-    [0.0, 0.0],
-    [1.0, 0.0],
-    [0.0, 1.0],
-    [0.5, 0.0],
-    [0.5, 0.5],
-    [0.0, 0.5],
-];
 
 /// What on-demand insertion needs beside the model.
 #[derive(Clone, Debug)]
@@ -305,46 +294,6 @@ impl OnDemand {
 
 /// Total stress (Voigt, tension positive) and pore pressure at local node `j` of triangle `t`.
 fn point_stress(model: &Model, t: usize, j: usize, x: &[f64]) -> ([f64; 3], f64) {
-    let mesh = &model.mesh;
-    let npe = mesh.npe();
-    let xy = mesh.cell_coords(t);
-    let mut nn = [0.0; 6];
-    let mut g = [[0.0; 2]; 6];
-    let [xi, eta] = REF_NODES[j];
-    tri_gradients(mesh.order, &xy[..npe], xi, eta, &mut nn, &mut g);
-    let mut eps = [0.0; 3];
-    for (k, &n) in mesh.cell(t).iter().enumerate() {
-        eps[0] += g[k][0] * x[2 * n];
-        eps[1] += g[k][1] * x[2 * n + 1];
-        eps[2] += g[k][1] * x[2 * n] + g[k][0] * x[2 * n + 1];
-    }
-    let d = &model.d_regions[mesh.cell_region[t].min(model.d_regions.len() - 1)];
-    let mut s = model.sigma0;
-    for a in 0..3 {
-        for b in 0..3 {
-            s[a] += d[a][b] * eps[b];
-        }
-    }
-    let mut pm = 0.0;
-    if let Some(pe) = &model.poro {
-        // P1 pore pressure at the node: a corner's value, or the mean of a side's two corners
-        let c = mesh.cell(t);
-        let corners = match j {
-            0..=2 => [j, j],
-            3 => [0, 1],
-            4 => [1, 2],
-            _ => [2, 0],
-        };
-        let w = 0.5;
-        let (mut p, mut p0) = (0.0, 0.0);
-        for k in corners {
-            p += w * x[model.pm_var_of_node[c[k]]];
-            p0 += w * pe.p0[t][k];
-        }
-        let alpha = model.poro_materials[mesh.cell_region[t]].alpha;
-        s[0] -= alpha * (p - p0);
-        s[1] -= alpha * (p - p0);
-        pm = p;
-    }
-    (s, pm)
+    let [xi, eta] = TRI_REF_NODES[j];
+    model.total_stress(t, xi, eta, x)
 }

@@ -1199,7 +1199,64 @@ impl Model {
             iface_on0,
         };
         model.probes = crate::probes::locate(&model, &model.case.probes).map_err(cerr)?;
+        // on demand: the edges around the notch and perforation, and those the in-situ stress
+        // alone brings to the threshold, are in from the start
+        if let Some(od) = &model.on_demand {
+            let (due, _) = od.due(
+                &model,
+                &model.iface_on0,
+                &model.x0,
+                &model.hist0.damage,
+                &model.hist0.wet,
+            );
+            if !due.is_empty() {
+                for e in due {
+                    model.iface_on0[e] = true;
+                }
+                let (d, _) = od.dofs(&model.dofs, &model.mesh, &model.iface_on0);
+                model.dofs = d;
+            }
+        }
         Ok(model)
+    }
+
+    /// Total stress (Voigt `[σxx, σyy, σxy]`, tension positive) at the reference point
+    /// `(xi, eta)` of triangle `t` at state `x`: `σ0 + D ε(u) − α (p_m − p_m0) I`; with it the
+    /// pore pressure there (P1 between the corners; 0 without matrix flow).
+    pub fn total_stress(&self, t: usize, xi: f64, eta: f64, x: &[f64]) -> ([f64; 3], f64) {
+        let mesh = &self.mesh;
+        let npe = mesh.npe();
+        let xy = mesh.cell_coords(t);
+        let mut nn = [0.0; 6];
+        let mut g = [[0.0; 2]; 6];
+        crate::fem::tri_gradients(mesh.order, &xy[..npe], xi, eta, &mut nn, &mut g);
+        let mut eps = [0.0; 3];
+        for (k, &n) in mesh.cell(t).iter().enumerate() {
+            eps[0] += g[k][0] * x[2 * n];
+            eps[1] += g[k][1] * x[2 * n + 1];
+            eps[2] += g[k][1] * x[2 * n] + g[k][0] * x[2 * n + 1];
+        }
+        let d = &self.d_regions[mesh.cell_region[t].min(self.d_regions.len() - 1)];
+        let mut s = self.sigma0;
+        for i in 0..3 {
+            for j in 0..3 {
+                s[i] += d[i][j] * eps[j];
+            }
+        }
+        let mut pm = 0.0;
+        if let Some(pe) = &self.poro {
+            let c = mesh.cell(t);
+            let (mut p, mut p0) = (0.0, 0.0);
+            for (k, w) in [1.0 - xi - eta, xi, eta].into_iter().enumerate() {
+                p += w * x[self.pm_var_of_node[c[k]]];
+                p0 += w * pe.p0[t][k];
+            }
+            let alpha = self.poro_materials[mesh.cell_region[t]].alpha;
+            s[0] -= alpha * (p - p0);
+            s[1] -= alpha * (p - p0);
+            pm = p;
+        }
+        (s, pm)
     }
 
     /// Typical magnitude of each variable (for scaling and finite-difference checks).

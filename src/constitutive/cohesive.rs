@@ -359,7 +359,10 @@ mod tests {
                 // δ_f < δ_0 and the law gives no damage at all)
                 let dmg = |a: f64| l.respond(a * dir[0] / l.k, a * dir[1] / l.k, 0.0).damage;
                 let (mut lo, mut hi) = (0.0, 3e7);
-                assert!(dmg(hi) > 0.0, "direction {dir:?}: no damage at the bracket's end");
+                assert!(
+                    dmg(hi) > 0.0,
+                    "direction {dir:?}: no damage at the bracket's end"
+                );
                 for _ in 0..200 {
                     let mid = 0.5 * (lo + hi);
                     if dmg(mid) > 0.0 {

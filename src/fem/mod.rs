@@ -90,6 +90,17 @@ pub fn signed_area(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]))
 }
 
+/// Reference coordinates `(ξ, η)` of the nodes of a triangle, in Gmsh order: corners, then the
+/// mid-sides 0–1, 1–2, 2–0 (order 1 uses the first three).
+pub const TRI_REF_NODES: [[f64; 2]; 6] = [
+    [0.0, 0.0],
+    [1.0, 0.0],
+    [0.0, 1.0],
+    [0.5, 0.0],
+    [0.5, 0.5],
+    [0.0, 0.5],
+];
+
 /// Cartesian gradients of the shape functions of one triangle at a reference point.
 ///
 /// Returns `det J` (twice the area for straight P1 triangles) and fills `grad[i] = ∇N_i`.
@@ -148,14 +159,7 @@ mod tests {
 
     #[test]
     fn shape_functions_partition_unity_and_are_nodal() {
-        let nodes = [
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [0.0, 1.0],
-            [0.5, 0.0],
-            [0.5, 0.5],
-            [0.0, 0.5],
-        ];
+        let nodes = TRI_REF_NODES;
         for order in [1, 2] {
             let nn = if order == 1 { 3 } else { 6 };
             for (k, p) in nodes.iter().take(nn).enumerate() {

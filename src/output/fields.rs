@@ -14,7 +14,6 @@ use super::pvd::PvdWriter;
 use super::vtu::{write_vtu, CellKind, Field, FieldData, OutputError, VtuMesh};
 #[cfg(feature = "hdf5")]
 use super::xdmf::Part;
-use crate::fem::tri_gradients;
 use crate::solve::Simulation;
 
 pub struct FieldWriter {
@@ -149,45 +148,10 @@ impl FieldWriter {
                 }
             }
         }
-        let mut stress = Vec::with_capacity(mesh.num_cells());
-        for t in 0..mesh.num_cells() {
-            let xy = mesh.cell_coords(t);
-            let mut nn = [0.0; 6];
-            let mut g = [[0.0; 2]; 6];
-            tri_gradients(
-                mesh.order,
-                &xy[..npe],
-                1.0 / 3.0,
-                1.0 / 3.0,
-                &mut nn,
-                &mut g,
-            );
-            let mut eps = [0.0; 3];
-            for (k, &n) in mesh.cell(t).iter().enumerate() {
-                eps[0] += g[k][0] * x[2 * n];
-                eps[1] += g[k][1] * x[2 * n + 1];
-                eps[2] += g[k][1] * x[2 * n] + g[k][0] * x[2 * n + 1];
-            }
-            let d = &m.d_regions[mesh.cell_region[t].min(m.d_regions.len() - 1)];
-            let mut s = m.sigma0;
-            for i in 0..3 {
-                for j in 0..3 {
-                    s[i] += d[i][j] * eps[j];
-                }
-            }
-            if let Some(pe) = &m.poro {
-                // total stress: − α (p_m − p_m0) at the centroid
-                let c = mesh.cell(t);
-                let alpha = m.poro_materials[mesh.cell_region[t]].alpha;
-                let dp: f64 = (0..3)
-                    .map(|k| x[m.pm_var_of_node[c[k]]] - pe.p0[t][k])
-                    .sum::<f64>()
-                    / 3.0;
-                s[0] -= alpha * dp;
-                s[1] -= alpha * dp;
-            }
-            stress.push(s);
-        }
+        // total stress at the centroid
+        let stress: Vec<[f64; 3]> = (0..mesh.num_cells())
+            .map(|t| m.total_stress(t, 1.0 / 3.0, 1.0 / 3.0, x).0)
+            .collect();
         let region: Vec<i32> = mesh.cell_region.iter().map(|&r| r as i32).collect();
         let mut point_fields = vec![Field {
             name: "displacement",

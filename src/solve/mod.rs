@@ -326,19 +326,6 @@ impl Simulation {
             debug_flags: None,
         };
         sim.iface_on = iface_on;
-        // edges of fracturable regions that the in-situ stress alone brings to the threshold
-        if let Some(od) = &sim.model.on_demand {
-            let (due, _) = od.due(
-                &sim.model,
-                &sim.iface_on,
-                &sim.x,
-                &sim.hist.damage,
-                &sim.hist.wet,
-            );
-            if !due.is_empty() {
-                sim.insert_interfaces(&due)?;
-            }
-        }
         sim.front = sim.front_position(&sim.hist.wet.clone());
         sim.update_active();
         // fluid already stored at t = 0 (storage history and the mass balance start from it)
