@@ -30,6 +30,7 @@
 //! same edges in both modes; where several fractures compete on a coarse mesh the outcome is
 //! sensitive to that compliance (docs/verification.md, "On-demand insertion").
 
+use crate::constitutive::elastic::traction;
 use crate::dof::DofMap;
 use crate::fem::TRI_REF_NODES;
 use crate::model::Model;
@@ -215,9 +216,11 @@ impl OnDemand {
             let mut t_sum = [0.0; 2];
             let mut pm_sum = 0.0;
             for &(t, local) in &self.sides[e] {
-                let (s, pm) = point_stress(model, t, local[k], x);
-                t_sum[0] += s[0] * g.n[k][0] + s[2] * g.n[k][1];
-                t_sum[1] += s[2] * g.n[k][0] + s[1] * g.n[k][1];
+                let [xi, eta] = TRI_REF_NODES[local[k]];
+                let (s, pm) = model.total_stress(t, xi, eta, x);
+                let tr = traction(s, g.n[k]);
+                t_sum[0] += tr[0];
+                t_sum[1] += tr[1];
                 pm_sum += pm;
             }
             let t = [0.5 * t_sum[0], 0.5 * t_sum[1]];
@@ -290,10 +293,4 @@ impl OnDemand {
         let out = (0..ne).filter(|&e| want[e] && !on[e]).collect();
         (out, past)
     }
-}
-
-/// Total stress (Voigt, tension positive) and pore pressure at local node `j` of triangle `t`.
-fn point_stress(model: &Model, t: usize, j: usize, x: &[f64]) -> ([f64; 3], f64) {
-    let [xi, eta] = TRI_REF_NODES[j];
-    model.total_stress(t, xi, eta, x)
 }

@@ -1,6 +1,7 @@
 //! Fracturable regions (interfaces on every internal edge of a zone): the KGD scene on a free
 //! path (`cases/kgd_free.toml`).
 
+mod common;
 use std::path::Path;
 
 use monofrac::case::Case;
@@ -9,12 +10,7 @@ use monofrac::solve::Simulation;
 use monofrac::terms::{fd_jacobian_error, Ctx};
 
 fn free_case(sets: &[&str]) -> Case {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::load(
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/kgd_free.toml")),
-        &sets,
-    )
-    .unwrap()
+    common::case("kgd_free", sets)
 }
 
 /// Every term's Jacobian against central differences on the initial state of the free-path

@@ -1,7 +1,7 @@
 //! Interfaces inserted on demand in fracturable regions (`mesh.insertion = "on_demand"`,
 //! `src/insertion.rs`) against the same scene with every interface inserted from the start.
 
-use std::path::Path;
+mod common;
 
 use monofrac::case::Case;
 use monofrac::dof::Field;
@@ -10,12 +10,7 @@ use monofrac::model::Model;
 use monofrac::solve::Simulation;
 
 fn free_case(sets: &[&str]) -> Case {
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    Case::load(
-        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/kgd_free.toml")),
-        &sets,
-    )
-    .unwrap()
+    common::case("kgd_free", sets)
 }
 
 /// With every edge of the zone tied (no rings, nothing at the threshold under the in-situ

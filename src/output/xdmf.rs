@@ -519,14 +519,7 @@ mod tests {
     }
 
     fn sample() -> MeshCopy {
-        let pts = vec![
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [0.0, 1.0],
-            [0.5, 0.0],
-            [0.5, 0.5],
-            [0.0, 0.5],
-        ];
+        let pts = crate::fem::TRI_REF_NODES.to_vec();
         let cells = vec![(CellKind::QuadraticTriangle, vec![0, 1, 2, 3, 4, 5])];
         (pts, cells)
     }

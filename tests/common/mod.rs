@@ -25,3 +25,9 @@ pub fn tmp(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The shipped case `cases/NAME.toml` with `--set` overrides.
+pub fn case(name: &str, sets: &[&str]) -> monofrac::case::Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    monofrac::case::Case::load(&root().join("cases").join(format!("{name}.toml")), &sets).unwrap()
+}
