@@ -102,3 +102,79 @@ fn secant_without_descent_is_retried_with_the_consistent_tangent() {
         c.cuts_no_descent
     );
 }
+
+/// `solver.reuse_factorization`: GMRES on the current Jacobian, preconditioned with the LU of
+/// an earlier one, replaces most factorizations without changing the Newton iterates beyond
+/// the GMRES tolerance (1e-10 relative): the same steps, the same iteration counts (±1 where a
+/// step ends at the tolerance), the same
+/// fracture to 1e-8 (the Newton tolerance is 1e-8 on the scaled residual; the differences are
+/// the round-off of two convergent solves of one system). With one GMRES iteration allowed
+/// most solves fall back to a factorization, which must give the same answer again.
+#[test]
+fn a_reused_factorization_gives_the_same_iterates_with_fewer_factorizations() {
+    let run = |mode: &str, max_krylov: &str| {
+        let case = toughness_case(&[
+            &format!("solver.reuse_factorization=\"{mode}\""),
+            &format!("solver.reuse_max_krylov={max_krylov}"),
+            "time.end=0.02",
+            "time.output_times=[0.02]",
+            "verify.times=[0.02]",
+        ]);
+        let mut sim = Simulation::new(Model::new(case).unwrap());
+        sim.advance_to(0.02, &mut |_, _| {}).unwrap();
+        sim
+    };
+    let never = run("never", "20");
+    assert_eq!(never.counters.krylov_solves, 0);
+    assert_eq!(
+        never.counters.factorizations + never.counters.reused_factorizations,
+        never.counters.newton_iterations
+    );
+    let xmax = never.x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (mode, k) in [("step", "20"), ("run", "20"), ("step", "1")] {
+        let s = run(mode, k);
+        let c = &s.counters;
+        assert_eq!(
+            (c.steps, c.rejected_steps),
+            (never.counters.steps, never.counters.rejected_steps),
+            "{mode}/{k}: steps and cuts"
+        );
+        // a step that ends at the tolerance can take one iteration more or less
+        let dn = c
+            .newton_iterations
+            .abs_diff(never.counters.newton_iterations);
+        assert!(
+            dn <= 1 + never.counters.newton_iterations / 50,
+            "{mode}/{k}: {} Newton iterations against {}",
+            c.newton_iterations,
+            never.counters.newton_iterations
+        );
+        assert!(c.krylov_solves > 0, "{mode}/{k}: GMRES never used");
+        assert_eq!(
+            c.factorizations + c.reused_factorizations + c.krylov_solves - c.krylov_fallbacks,
+            c.newton_iterations,
+            "{mode}/{k}: every iteration either factorizes or solves by GMRES"
+        );
+        if k == "1" {
+            assert!(
+                c.krylov_fallbacks > 0,
+                "a single GMRES iteration never fell short"
+            );
+        } else {
+            assert!(
+                2 * c.factorizations < never.counters.factorizations,
+                "{mode}: {} factorizations against {}",
+                c.factorizations,
+                never.counters.factorizations
+            );
+        }
+        let dmax =
+            s.x.iter()
+                .zip(&never.x)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        assert!(
+            dmax <= 1e-8 * xmax,
+            "{mode}/{k}: max |Δx| {dmax:e} of {xmax:e}"
+        );
+    }
+}

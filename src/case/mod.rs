@@ -568,6 +568,26 @@ pub struct Solver {
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,
+    /// When a Newton iteration may solve with GMRES preconditioned by an earlier LU
+    /// factorization instead of factorizing its own Jacobian (direct solvers only): `"never"`
+    /// (every iteration factorizes), `"step"` (default: the first iteration of every step
+    /// attempt factorizes, the later ones reuse it; restarts stay bit-identical) or `"run"`
+    /// (a factorization is kept across steps until GMRES needs it refreshed).
+    pub reuse_factorization: Option<ReuseFactorization>,
+    /// GMRES iterations allowed with a reused factorization before the iteration factorizes
+    /// its own Jacobian instead (default 20; more than half of them also refreshes it for the
+    /// next iteration).
+    pub reuse_max_krylov: Option<usize>,
+}
+
+/// `solver.reuse_factorization`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ReuseFactorization {
+    Never,
+    #[default]
+    Step,
+    Run,
 }
 
 /// Backends of `linear_solver.backend`.
@@ -1046,6 +1066,9 @@ impl Case {
         }
         if let Some(n) = self.solver.front_freeze_iterations {
             c.range("solver.front_freeze_iterations", n as f64, 1.0, 200.0, true);
+        }
+        if let Some(n) = self.solver.reuse_max_krylov {
+            c.range("solver.reuse_max_krylov", n as f64, 1.0, 500.0, true);
         }
         if let Some(v) = self.solver.tolerance {
             c.range("solver.tolerance", v, 1e-15, 1e-2, true);

@@ -5,6 +5,7 @@
 //! (`analyze`), the numeric factorization every Newton iteration (`factor`).
 
 mod faer_lu;
+pub mod gmres;
 #[cfg(feature = "petsc")]
 pub mod petsc;
 
@@ -105,5 +106,11 @@ pub trait LinearSolver {
     /// Krylov iterations of the last solve (`None` for a direct solver).
     fn last_iterations(&self) -> Option<usize> {
         None
+    }
+    /// Whether `solve_in_place` applies the exact inverse of the factorized matrix (a direct
+    /// solver), so that an older factorization can precondition GMRES on a newer matrix
+    /// (`solver.reuse_factorization`). An iterative solver is not a fixed linear operator.
+    fn is_direct(&self) -> bool {
+        true
     }
 }

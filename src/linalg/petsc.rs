@@ -633,6 +633,12 @@ impl LinearSolver for PetscKsp {
         Some(self.iterations.get())
     }
 
+    /// A KSP with a tolerance is not a fixed linear operator (and a direct PETSc solve is
+    /// already what `factor` + `solve` do): no reuse of an older factorization under GMRES.
+    fn is_direct(&self) -> bool {
+        false
+    }
+
     fn analyze(
         &mut self,
         n: usize,

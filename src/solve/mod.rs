@@ -13,7 +13,9 @@
 use std::time::Instant;
 
 use crate::assembly::Assembler;
+use crate::case::ReuseFactorization;
 use crate::dof::{Field, FIXED};
+use crate::linalg::gmres::gmres;
 use crate::linalg::{make_solver, CscRef, LinearSolver, LinearSolverError};
 use crate::model::Model;
 use crate::terms::{Ctx, History};
@@ -41,7 +43,16 @@ pub struct Settings {
     pub max_tip_advance: f64,
     /// Newton iterations after which the wet part of the interfaces stops following the iterate.
     pub freeze_cover_after: usize,
+    /// GMRES on a reused factorization (`solver.reuse_factorization`).
+    pub reuse: ReuseFactorization,
+    pub reuse_max_krylov: usize,
 }
+
+/// Relative residual GMRES must reach on the scaled system with a reused factorization. Newton's
+/// next residual then carries an extra KRYLOV_TOL · ‖R‖ (inexact Newton, Dembo–Eisenstat–
+/// Steihaug): far below the quadratic term C ‖R‖² until ‖R‖ is within 1e-10 of its start, and
+/// below the tolerances of the fields at the last iteration.
+pub const KRYLOV_TOL: f64 = 1e-10;
 
 impl Settings {
     pub fn from_model(m: &Model) -> Settings {
@@ -62,6 +73,8 @@ impl Settings {
             easy_iterations: t.easy_iterations.unwrap_or(5),
             max_tip_advance: t.max_tip_advance_elements.unwrap_or(10.0),
             freeze_cover_after: s.front_freeze_iterations.unwrap_or(FREEZE_COVER_AFTER),
+            reuse: s.reuse_factorization.unwrap_or_default(),
+            reuse_max_krylov: s.reuse_max_krylov.unwrap_or(20),
         }
     }
 }
@@ -85,8 +98,16 @@ pub struct Counters {
     pub factorizations: usize,
     /// Newton iterations that reused the previous factorization (identical matrix).
     pub reused_factorizations: usize,
+    /// Newton iterations solved by GMRES preconditioned with an earlier factorization
+    /// (`solver.reuse_factorization`), and those of them where GMRES did not reach
+    /// [`KRYLOV_TOL`] in `solver.reuse_max_krylov` iterations, so the iteration factorized.
+    #[serde(default)]
+    pub krylov_solves: usize,
+    #[serde(default)]
+    pub krylov_fallbacks: usize,
     pub line_search_backtracks: usize,
-    /// Krylov iterations over all linear solves (iterative PETSc KSP; 0 for direct solvers).
+    /// Krylov iterations over all linear solves: those of an iterative PETSc KSP, and with a
+    /// direct solver those of GMRES on a reused factorization (`solver.reuse_factorization`).
     pub linear_iterations: usize,
     /// Rejected steps by reason: the tip advanced more than `time.max_tip_advance_elements`,
     /// Newton ran out of iterations, the line search found no descent, anything else (linear
@@ -240,8 +261,11 @@ pub struct Simulation {
     pub iface_on: Vec<bool>,
     scale_col: Vec<f64>,
     row_scale: Vec<f64>,
-    /// Scaled Jacobian values of the current factorization.
+    /// Scaled Jacobian values of the current factorization, and its row scaling.
     factored_values: Vec<f64>,
+    factored_row_scale: Vec<f64>,
+    /// The last GMRES solve needed more than half of `reuse_max_krylov`: factorize next.
+    refresh_factorization: bool,
     /// Print Newton iterations (environment variable `MONOFRAC_DEBUG`).
     pub debug: bool,
     #[allow(clippy::type_complexity)]
@@ -322,6 +346,8 @@ impl Simulation {
             scale_col,
             row_scale: vec![1.0; n],
             factored_values: Vec::new(),
+            factored_row_scale: Vec::new(),
+            refresh_factorization: false,
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
             debug_flags: None,
         };
@@ -784,55 +810,108 @@ impl Simulation {
                     a.values[k] *= self.row_scale[a.row_idx[k]];
                 }
             }
-            // The scaled matrix of a linear scene (poroelastic consolidation) repeats exactly
-            // while Δt does: reuse the factorization of the same values.
-            let fac = if self.factored_values.as_slice() == a.values.as_slice() {
-                self.counters.reused_factorizations += 1;
-                Ok(())
-            } else {
-                let tf = Instant::now();
-                let fac = self.solver.factor(&CscRef {
-                    n,
-                    col_ptr: &a.col_ptr,
-                    row_idx: &a.row_idx,
-                    values: &a.values,
-                });
-                let el = tf.elapsed().as_secs_f64();
-                factor_s += el;
-                self.timing.factorization_s += el;
-                self.counters.factorizations += 1;
-                if fac.is_ok() {
-                    self.factored_values.clone_from(&a.values);
-                } else {
-                    self.factored_values.clear();
+            // The matrix changes little from one Newton iteration to the next: solve with it by
+            // GMRES, preconditioned with the factorization of an earlier one (scaled the same
+            // way: Â ≈ diag(s / s₀) Â₀, so Â⁻¹ ≈ Â₀⁻¹ diag(s₀ / s)). Not on the first iteration
+            // of an attempt under "step", nor when the last GMRES was slow or after a new pattern.
+            let have = self.factored_values.len() == a.values.len()
+                && self.factored_values.as_slice() != a.values.as_slice();
+            let try_krylov = have
+                && self.solver.is_direct()
+                && !self.refresh_factorization
+                && match self.settings.reuse {
+                    ReuseFactorization::Never => false,
+                    ReuseFactorization::Step => it > 1,
+                    ReuseFactorization::Run => true,
+                };
+            let mut krylov_done = false;
+            if try_krylov {
+                let ts = Instant::now();
+                let b: Vec<f64> = (0..n).map(|i| -a.residual[i] * self.row_scale[i]).collect();
+                let ratio: Vec<f64> = (0..n)
+                    .map(|i| self.factored_row_scale[i] / self.row_scale[i])
+                    .collect();
+                let solver = &self.solver;
+                let out = gmres(
+                    &CscRef {
+                        n,
+                        col_ptr: &a.col_ptr,
+                        row_idx: &a.row_idx,
+                        values: &a.values,
+                    },
+                    |v| {
+                        v.iter_mut().zip(&ratio).for_each(|(vi, r)| *vi *= r);
+                        solver.solve_in_place(v)
+                    },
+                    &b,
+                    &mut dx,
+                    KRYLOV_TOL,
+                    self.settings.reuse_max_krylov,
+                );
+                self.timing.solve_s += ts.elapsed().as_secs_f64();
+                self.counters.krylov_solves += 1;
+                if let Ok(o) = &out {
+                    self.counters.linear_iterations += o.iterations;
+                    self.refresh_factorization = 2 * o.iterations > self.settings.reuse_max_krylov;
                 }
-                fac
-            };
-            if let Err(e) = fac {
-                return Err(NewtonFailure {
-                    kind: FailureKind::Other,
-                    reason: e.to_string(),
-                    res_u: ru,
-                    res_p: rp,
-                    res_m: rm,
-                });
+                match out {
+                    Ok(o) if o.converged => krylov_done = true,
+                    _ => self.counters.krylov_fallbacks += 1,
+                }
             }
-            for i in 0..n {
-                dx[i] = -a.residual[i] * self.row_scale[i];
-            }
-            let ts = Instant::now();
-            let solved = self.solver.solve_in_place(&mut dx);
-            // Failed (iterative) solves count too: their time and iterations were spent.
-            self.timing.solve_s += ts.elapsed().as_secs_f64();
-            self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
-            if let Err(e) = solved {
-                return Err(NewtonFailure {
-                    kind: FailureKind::Other,
-                    reason: e.to_string(),
-                    res_u: ru,
-                    res_p: rp,
-                    res_m: rm,
-                });
+            if !krylov_done {
+                self.refresh_factorization = false;
+                // The scaled matrix of a linear scene (poroelastic consolidation) repeats exactly
+                // while Δt does: reuse the factorization of the same values.
+                let fac = if self.factored_values.as_slice() == a.values.as_slice() {
+                    self.counters.reused_factorizations += 1;
+                    Ok(())
+                } else {
+                    let tf = Instant::now();
+                    let fac = self.solver.factor(&CscRef {
+                        n,
+                        col_ptr: &a.col_ptr,
+                        row_idx: &a.row_idx,
+                        values: &a.values,
+                    });
+                    let el = tf.elapsed().as_secs_f64();
+                    factor_s += el;
+                    self.timing.factorization_s += el;
+                    self.counters.factorizations += 1;
+                    if fac.is_ok() {
+                        self.factored_values.clone_from(&a.values);
+                        self.factored_row_scale.clone_from(&self.row_scale);
+                    } else {
+                        self.factored_values.clear();
+                    }
+                    fac
+                };
+                if let Err(e) = fac {
+                    return Err(NewtonFailure {
+                        kind: FailureKind::Other,
+                        reason: e.to_string(),
+                        res_u: ru,
+                        res_p: rp,
+                        res_m: rm,
+                    });
+                }
+                for i in 0..n {
+                    dx[i] = -a.residual[i] * self.row_scale[i];
+                }
+                let ts = Instant::now();
+                let solved = self.solver.solve_in_place(&mut dx);
+                // Failed (iterative) solves count too: their time and iterations were spent.
+                self.timing.solve_s += ts.elapsed().as_secs_f64();
+                self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
+                if let Err(e) = solved {
+                    return Err(NewtonFailure {
+                        kind: FailureKind::Other,
+                        reason: e.to_string(),
+                        res_u: ru,
+                        res_p: rp,
+                        res_m: rm,
+                    });
+                }
             }
             for i in 0..n {
                 dx[i] *= self.scale_col[i];
