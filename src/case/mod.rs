@@ -568,13 +568,13 @@ pub struct Solver {
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,
-    /// When a Newton iteration may solve with GMRES preconditioned by an earlier LU
+    /// When a Newton iteration may solve with a Krylov method (GCR) preconditioned by an earlier LU
     /// factorization instead of factorizing its own Jacobian (direct solvers only): `"never"`
     /// (every iteration factorizes), `"step"` (default: the first iteration of every step
     /// attempt factorizes, the later ones reuse it; restarts stay bit-identical) or `"run"`
-    /// (a factorization is kept across steps until GMRES needs it refreshed).
+    /// (a factorization is kept across steps until the Krylov solve needs it refreshed).
     pub reuse_factorization: Option<ReuseFactorization>,
-    /// GMRES iterations allowed with a reused factorization before the iteration factorizes
+    /// Krylov iterations allowed with a reused factorization before the iteration factorizes
     /// its own Jacobian instead (default 20; more than half of them also refreshes it for the
     /// next iteration).
     pub reuse_max_krylov: Option<usize>,

@@ -5,7 +5,7 @@
 //! (`analyze`), the numeric factorization every Newton iteration (`factor`).
 
 mod faer_lu;
-pub mod gmres;
+pub mod krylov;
 #[cfg(feature = "petsc")]
 pub mod petsc;
 
@@ -108,7 +108,7 @@ pub trait LinearSolver {
         None
     }
     /// Whether `solve_in_place` applies the exact inverse of the factorized matrix (a direct
-    /// solver), so that an older factorization can precondition GMRES on a newer matrix
+    /// solver), so that an older factorization can precondition a Krylov solve on a newer matrix
     /// (`solver.reuse_factorization`). An iterative solver is not a fixed linear operator.
     fn is_direct(&self) -> bool {
         true

@@ -15,7 +15,7 @@ use std::time::Instant;
 use crate::assembly::Assembler;
 use crate::case::ReuseFactorization;
 use crate::dof::{Field, FIXED};
-use crate::linalg::gmres::gmres;
+use crate::linalg::krylov::{gcr, Recycled};
 use crate::linalg::{make_solver, CscRef, LinearSolver, LinearSolverError};
 use crate::model::Model;
 use crate::terms::{Ctx, History};
@@ -43,16 +43,21 @@ pub struct Settings {
     pub max_tip_advance: f64,
     /// Newton iterations after which the wet part of the interfaces stops following the iterate.
     pub freeze_cover_after: usize,
-    /// GMRES on a reused factorization (`solver.reuse_factorization`).
+    /// Krylov solves (GCR) on a reused factorization (`solver.reuse_factorization`).
     pub reuse: ReuseFactorization,
     pub reuse_max_krylov: usize,
 }
 
-/// Relative residual GMRES must reach on the scaled system with a reused factorization. Newton's
+/// Relative residual the Krylov solve must reach on the scaled system with a reused factorization. Newton's
 /// next residual then carries an extra KRYLOV_TOL · ‖R‖ (inexact Newton, Dembo–Eisenstat–
 /// Steihaug): far below the quadratic term C ‖R‖² until ‖R‖ is within 1e-10 of its start, and
 /// below the tolerances of the fields at the last iteration.
 pub const KRYLOV_TOL: f64 = 1e-10;
+
+/// Krylov directions carried from one Newton iteration's solve to the next within a step
+/// attempt (GCR recycling): enough for the few interface points that change branch, few enough
+/// that orthogonalizing against them costs less than a pair of triangular solves.
+pub const RECYCLED_DIRECTIONS: usize = 30;
 
 impl Settings {
     pub fn from_model(m: &Model) -> Settings {
@@ -98,8 +103,8 @@ pub struct Counters {
     pub factorizations: usize,
     /// Newton iterations that reused the previous factorization (identical matrix).
     pub reused_factorizations: usize,
-    /// Newton iterations solved by GMRES preconditioned with an earlier factorization
-    /// (`solver.reuse_factorization`), and those of them where GMRES did not reach
+    /// Newton iterations solved by GCR preconditioned with an earlier factorization
+    /// (`solver.reuse_factorization`), and those of them where GCR did not reach
     /// [`KRYLOV_TOL`] in `solver.reuse_max_krylov` iterations, so the iteration factorized.
     #[serde(default)]
     pub krylov_solves: usize,
@@ -107,7 +112,7 @@ pub struct Counters {
     pub krylov_fallbacks: usize,
     pub line_search_backtracks: usize,
     /// Krylov iterations over all linear solves: those of an iterative PETSc KSP, and with a
-    /// direct solver those of GMRES on a reused factorization (`solver.reuse_factorization`).
+    /// direct solver those of GCR on a reused factorization (`solver.reuse_factorization`).
     pub linear_iterations: usize,
     /// Rejected steps by reason: the tip advanced more than `time.max_tip_advance_elements`,
     /// Newton ran out of iterations, the line search found no descent, anything else (linear
@@ -264,8 +269,10 @@ pub struct Simulation {
     /// Scaled Jacobian values of the current factorization, and its row scaling.
     factored_values: Vec<f64>,
     factored_row_scale: Vec<f64>,
-    /// The last GMRES solve needed more than half of `reuse_max_krylov`: factorize next.
+    /// The last Krylov solve needed more than half of `reuse_max_krylov`: factorize next.
     refresh_factorization: bool,
+    /// Krylov directions of the earlier solves of this step attempt (GCR recycling).
+    recycled: Recycled,
     /// Print Newton iterations (environment variable `MONOFRAC_DEBUG`).
     pub debug: bool,
     #[allow(clippy::type_complexity)]
@@ -348,6 +355,7 @@ impl Simulation {
             factored_values: Vec::new(),
             factored_row_scale: Vec::new(),
             refresh_factorization: false,
+            recycled: Recycled::default(),
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
             debug_flags: None,
         };
@@ -433,6 +441,7 @@ impl Simulation {
             .collect();
         self.row_scale = vec![1.0; self.assembler.n];
         self.factored_values.clear();
+        self.recycled.clear();
         Ok(())
     }
 
@@ -492,6 +501,7 @@ impl Simulation {
         self.boundary_inflow = s.boundary_inflow;
         self.front = s.front;
         self.factored_values.clear();
+        self.recycled.clear();
         if self.model.on_demand.is_some() {
             let ne = self.iface_on.len();
             let on: Vec<usize> = if s.iface_on.len() == ne {
@@ -668,6 +678,9 @@ impl Simulation {
     /// Newton on all unknowns for the step ending at `t`.
     fn newton(&mut self, x: &mut [f64], t: f64, dt: f64) -> Result<NewtonResult, NewtonFailure> {
         let x_old = self.x.clone();
+        if self.settings.reuse != ReuseFactorization::Run {
+            self.recycled.clear();
+        }
         let mut factor_s = 0.0;
         let mut it = 0;
         let n = self.assembler.n;
@@ -811,9 +824,11 @@ impl Simulation {
                 }
             }
             // The matrix changes little from one Newton iteration to the next: solve with it by
-            // GMRES, preconditioned with the factorization of an earlier one (scaled the same
-            // way: Â ≈ diag(s / s₀) Â₀, so Â⁻¹ ≈ Â₀⁻¹ diag(s₀ / s)). Not on the first iteration
-            // of an attempt under "step", nor when the last GMRES was slow or after a new pattern.
+            // GCR (minimal residual, as GMRES) over the directions of this step's earlier solves
+            // and then with the factorization of an earlier matrix as preconditioner (scaled the
+            // same way: Â ≈ diag(s / s₀) Â₀, so Â⁻¹ ≈ Â₀⁻¹ diag(s₀ / s)). Not on the first
+            // iteration of an attempt under "step", nor when the last solve was slow or after a
+            // new pattern.
             let have = self.factored_values.len() == a.values.len()
                 && self.factored_values.as_slice() != a.values.as_slice();
             let try_krylov = have
@@ -832,7 +847,7 @@ impl Simulation {
                     .map(|i| self.factored_row_scale[i] / self.row_scale[i])
                     .collect();
                 let solver = &self.solver;
-                let out = gmres(
+                let out = gcr(
                     &CscRef {
                         n,
                         col_ptr: &a.col_ptr,
@@ -847,6 +862,8 @@ impl Simulation {
                     &mut dx,
                     KRYLOV_TOL,
                     self.settings.reuse_max_krylov,
+                    &mut self.recycled,
+                    RECYCLED_DIRECTIONS,
                 );
                 self.timing.solve_s += ts.elapsed().as_secs_f64();
                 self.counters.krylov_solves += 1;
