@@ -244,12 +244,14 @@ mod tests {
             values: &v0,
         };
         let mut x = vec![0.0; n];
+        // the exact inverse of A0, a stale one for A1
+        let inv0 = |v: &mut [f64]| {
+            solve_dense(&d0, v);
+            Ok(())
+        };
         let out = gcr(
             &a0,
-            |v| {
-                solve_dense(&d0, v);
-                Ok(())
-            },
+            inv0,
             &b,
             &mut x,
             1e-12,
@@ -270,10 +272,7 @@ mod tests {
         };
         let out = gcr(
             &a1,
-            |v| {
-                solve_dense(&d0, v);
-                Ok(())
-            },
+            inv0,
             &b,
             &mut x,
             1e-12,

@@ -829,8 +829,8 @@ impl Simulation {
             // same way: Â ≈ diag(s / s₀) Â₀, so Â⁻¹ ≈ Â₀⁻¹ diag(s₀ / s)). Not on the first
             // iteration of an attempt under "step", nor when the last solve was slow or after a
             // new pattern.
-            let have = self.factored_values.len() == a.values.len()
-                && self.factored_values.as_slice() != a.values.as_slice();
+            let same_values = self.factored_values.as_slice() == a.values.as_slice();
+            let have = self.factored_values.len() == a.values.len() && !same_values;
             let try_krylov = have
                 && self.solver.is_direct()
                 && !self.refresh_factorization
@@ -880,7 +880,7 @@ impl Simulation {
                 self.refresh_factorization = false;
                 // The scaled matrix of a linear scene (poroelastic consolidation) repeats exactly
                 // while Δt does: reuse the factorization of the same values.
-                let fac = if self.factored_values.as_slice() == a.values.as_slice() {
+                let fac = if same_values {
                     self.counters.reused_factorizations += 1;
                     Ok(())
                 } else {
@@ -903,15 +903,14 @@ impl Simulation {
                     }
                     fac
                 };
-                if let Err(e) = fac {
-                    return Err(NewtonFailure {
-                        kind: FailureKind::Other,
-                        reason: e.to_string(),
-                        res_u: ru,
-                        res_p: rp,
-                        res_m: rm,
-                    });
-                }
+                let solver_failure = |e: LinearSolverError| NewtonFailure {
+                    kind: FailureKind::Other,
+                    reason: e.to_string(),
+                    res_u: ru,
+                    res_p: rp,
+                    res_m: rm,
+                };
+                fac.map_err(solver_failure)?;
                 for i in 0..n {
                     dx[i] = -a.residual[i] * self.row_scale[i];
                 }
@@ -920,15 +919,7 @@ impl Simulation {
                 // Failed (iterative) solves count too: their time and iterations were spent.
                 self.timing.solve_s += ts.elapsed().as_secs_f64();
                 self.counters.linear_iterations += self.solver.last_iterations().unwrap_or(0);
-                if let Err(e) = solved {
-                    return Err(NewtonFailure {
-                        kind: FailureKind::Other,
-                        reason: e.to_string(),
-                        res_u: ru,
-                        res_p: rp,
-                        res_m: rm,
-                    });
-                }
+                solved.map_err(solver_failure)?;
             }
             for i in 0..n {
                 dx[i] *= self.scale_col[i];
