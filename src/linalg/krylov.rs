@@ -249,18 +249,6 @@ mod tests {
             solve_dense(&d0, v);
             Ok(())
         };
-        let out = gcr(
-            &a0,
-            inv0,
-            &b,
-            &mut x,
-            1e-12,
-            30,
-            &mut Recycled::default(),
-            30,
-        )
-        .unwrap();
-        assert!(out.converged && out.iterations == 1, "{out:?}");
         let mut v1 = v0.clone();
         v1[5] *= 1.7; // two entries of the Jacobian change
         v1[60] += 0.9;
@@ -270,18 +258,11 @@ mod tests {
             row_idx: &ri,
             values: &v1,
         };
-        let out = gcr(
-            &a1,
-            inv0,
-            &b,
-            &mut x,
-            1e-12,
-            30,
-            &mut Recycled::default(),
-            30,
-        )
-        .unwrap();
-        assert!(out.converged && out.iterations <= 3, "{out:?}");
+        for (a, max_it) in [(&a0, 1), (&a1, 3)] {
+            let out = gcr(a, inv0, &b, &mut x, 1e-12, 30, &mut Recycled::default(), 30).unwrap();
+            assert!(out.converged && out.iterations <= max_it, "{out:?}");
+            assert!(out.iterations >= 1, "{out:?}");
+        }
         // the answer is that of A1
         let mut ax = vec![0.0; n];
         csc_matvec(&a1, &x, &mut ax);
