@@ -54,6 +54,7 @@ pub mod converge;
 pub mod dof;
 pub mod fem;
 pub mod insertion;
+pub mod interrupt;
 pub mod linalg;
 pub mod mesh;
 pub mod metrics;

@@ -132,6 +132,10 @@ fn stem(p: &std::path::Path) -> String {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !matches!(cli.cmd, Cmd::StressTest { .. }) {
+        // the stress test runs each scene as a child process, which installs its own
+        monofrac::interrupt::install();
+    }
     let res: Result<(), (i32, String)> = match cli.cmd {
         Cmd::Run {
             case,

@@ -53,6 +53,9 @@ pub enum RunError {
     /// Output could not be written: exit code 4.
     #[error("{0}")]
     Output(String),
+    /// A stop signal arrived (the message, the signal): exit code 128 + signal.
+    #[error("{0}")]
+    Interrupted(String, i32),
 }
 
 impl RunError {
@@ -61,6 +64,7 @@ impl RunError {
             RunError::Input(_) => 2,
             RunError::Solver(_) => 3,
             RunError::Output(_) => 4,
+            RunError::Interrupted(_, sig) => crate::interrupt::exit_code(*sig),
         }
     }
 }
@@ -634,12 +638,32 @@ fn run_inner(
         wall.elapsed().as_secs_f64(),
     );
     summary.warnings.extend(run_warnings);
+    let interrupted = failure.as_ref().and(crate::interrupt::requested());
+    if interrupted.is_some() {
+        summary.status = "interrupted".into();
+    }
     write_summary(out_dir, &summary)?;
     if let Some(d) = &scratch {
         let _ = std::fs::remove_dir_all(d);
     }
     if !opts.no_fields && sim.model.case.output.figures {
         figures(out_dir, &sim, &snapshots).map_err(oerr)?;
+    }
+    if let (Some(msg), Some(sig)) = (&failure, interrupted) {
+        let ck = if every_ckpt > 0 {
+            "; continue it with --restart and the last checkpoint in it"
+        } else {
+            ""
+        };
+        return Err(RunError::Interrupted(
+            format!(
+                "{}: {msg}; output up to t = {:.6e} s is in {}{ck}",
+                case_path.display(),
+                sim.t,
+                out_dir.display()
+            ),
+            sig,
+        ));
     }
     if let Some(msg) = failure {
         return Err(RunError::Solver(format!(

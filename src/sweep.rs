@@ -352,13 +352,13 @@ fn inputs_hash(case: &Path, mesh: &Path) -> String {
 }
 
 /// Whether `dir` holds a finished run of exactly `rec` (its record matches and it wrote its
-/// summary, completed or failed).
+/// summary, completed or failed; an interrupted point is not finished).
 fn finished_earlier(dir: &Path, rec: &PointRecord) -> bool {
     let same = std::fs::read_to_string(dir.join("sweep_point.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
         .is_some_and(|r| r == *rec);
-    same && dir.join("summary.json").exists()
+    same && dir.join("summary.json").exists() && row_status(dir) != "interrupted"
 }
 
 /// What to sweep: the `--vary` keys, a `--schedule` file, whether to rerun finished points.
@@ -485,6 +485,11 @@ pub fn sweep_command(
     std::thread::scope(|sc| {
         for _ in 0..jobs.min(n) {
             sc.spawn(|| loop {
+                // after a stop signal no new point starts (the running ones stop at their
+                // next Newton iteration and keep their output)
+                if crate::interrupt::requested().is_some() {
+                    break;
+                }
                 let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                 if i >= n {
                     break;
@@ -551,6 +556,18 @@ pub fn sweep_command(
     };
     figures(out, single_key, &pts, &dirs, &rows, nk).map_err(|e| (4, e))?;
     println!("written: {}", out.join("sweep.csv").display());
+    if let Some(sig) = crate::interrupt::requested() {
+        let finished = done.iter().flatten().count();
+        return Err((
+            crate::interrupt::exit_code(sig),
+            format!(
+                "sweep interrupted by {} with {finished} of {} points in {} (the one running stopped at its last converged step); the same command resumes it and runs the rest",
+                crate::interrupt::name(sig),
+                pts.len(),
+                out.join("sweep.csv").display()
+            ),
+        ));
+    }
     if failed.is_empty() {
         Ok(())
     } else {

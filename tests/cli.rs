@@ -436,3 +436,121 @@ fn sweep_schedule_runs_named_points_and_resumes() {
     assert_input_error(&o, &["injection.rat", "point x"]);
     assert!(!bad_out.join("sweep.csv").exists());
 }
+
+/// Starts the binary with `args` and sends it SIGTERM once `file` (relative to `out`) has at
+/// least `rows` lines; returns its output.
+fn terminate_when(args: &[&str], watch: &Path, rows: usize) -> Output {
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_monofrac"))
+        .args(args)
+        .current_dir(root())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(watch).map_or(0, |t| t.lines().count()) < rows {
+        assert!(
+            t0.elapsed().as_secs() < 120,
+            "{} never grew",
+            watch.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    child.wait_with_output().unwrap()
+}
+
+/// SIGTERM (a scheduler's time limit) or Ctrl-C in the middle of a run: the step in progress is
+/// abandoned, the output up to the last converged step is written as on a failure (history,
+/// complete field collection, a checkpoint, summary.json with status "interrupted"), the exit
+/// code is 128 + 15, and the run continues from the checkpoint to the end.
+#[test]
+fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
+    let d = tmp("sigterm");
+    let ds = d.to_str().unwrap();
+    let o = terminate_when(
+        &[
+            "run",
+            "cases/kgd_viscosity.toml",
+            "--out",
+            ds,
+            "-q",
+            "--checkpoint-every",
+            "1000",
+        ],
+        &d.join("history.csv"),
+        4,
+    );
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(143), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(
+        e.contains("kgd_viscosity.toml")
+            && e.contains("interrupted by SIGTERM")
+            && e.contains("--restart"),
+        "{e}"
+    );
+    let s = summary(&d);
+    assert_eq!(s["status"], "interrupted", "{s}");
+    let reached = s["time_reached_s"].as_f64().unwrap();
+    assert!(reached > 0.0 && reached < s["time_end_s"].as_f64().unwrap());
+    let (_, cols) = monofrac::output::history::read_history(&d.join("history.csv")).unwrap();
+    assert_eq!(*cols[0].last().unwrap(), reached);
+    let pvd = std::fs::read_to_string(d.join("fields.pvd")).unwrap();
+    assert!(pvd.trim_end().ends_with("</VTKFile>"), "{pvd}");
+    // the checkpoint of the interrupted state (none was due every 1000 steps) continues it
+    let ck: Vec<PathBuf> = std::fs::read_dir(d.join("checkpoints"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(ck.len(), 1, "{ck:?}");
+    let o = monofrac(&["run", "--restart", ck[0].to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = summary(&d);
+    assert_eq!(s["status"], "completed");
+    assert_eq!(s["time_reached_s"], s["time_end_s"]);
+}
+
+/// A sweep stopped by SIGTERM starts no further point, tabulates the interrupted one as such
+/// and exits with 143; the same command afterwards runs the interrupted point again and then
+/// the rest, instead of taking the interrupted one as finished.
+#[test]
+fn an_interrupted_sweep_resumes_with_the_interrupted_point() {
+    let d = tmp("sweep-sigterm");
+    let out = d.join("out");
+    let args = [
+        "sweep",
+        "cases/kgd_viscosity.toml",
+        "--vary",
+        "injection.rate=1e-3,1.2e-3",
+        "--jobs",
+        "1",
+        "--set",
+        "time.end=4",
+        "--set",
+        "time.output_times=[4]",
+        "--set",
+        "verify.times=[4]",
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+        "--no-fields",
+    ];
+    let first = out.join("injection.rate=1e-3");
+    let o = terminate_when(&args, &first.join("history.csv"), 4);
+    assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
+    assert!(stderr(&o).contains("sweep interrupted by SIGTERM"));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 2, "one point tabulated: {csv}");
+    assert!(csv.contains(",interrupted,"), "{csv}");
+    let o = monofrac(&args);
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!so.contains("finished earlier"), "{so}");
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert_eq!(csv.matches(",completed,").count(), 2, "{csv}");
+}

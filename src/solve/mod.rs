@@ -169,6 +169,8 @@ pub enum FailureKind {
     NoDescent,
     /// A linear-solver failure or a non-finite residual.
     Other,
+    /// A stop signal arrived ([`crate::interrupt`]): not retried, not cut.
+    Interrupted,
 }
 
 /// Why Newton stopped without converging.
@@ -735,6 +737,15 @@ impl Simulation {
                     }
                     self.debug_flags = Some(flags);
                 }
+            }
+            if let Some(sig) = crate::interrupt::requested() {
+                return Err(NewtonFailure {
+                    kind: FailureKind::Interrupted,
+                    reason: format!("interrupted by {}", crate::interrupt::name(sig)),
+                    res_u: ru,
+                    res_p: rp,
+                    res_m: rm,
+                });
             }
             if !ru.is_finite() || !rp.is_finite() || !rm.is_finite() {
                 return Err(NewtonFailure {
@@ -1323,6 +1334,13 @@ impl Simulation {
                         }
                         break rep;
                     }
+                    Err(f) if f.kind == FailureKind::Interrupted => {
+                        self.timing.total_s += t_start.elapsed().as_secs_f64();
+                        return Err(format!(
+                            "{} during the step from t = {:.6e} s (dt = {:.3e} s)",
+                            f.reason, self.t, dt
+                        ));
+                    }
                     Err(f)
                         if predictor
                             && self.counters.steps > 0
@@ -1342,7 +1360,7 @@ impl Simulation {
                             FailureKind::TipAdvance => &mut c.cuts_tip_advance,
                             FailureKind::MaxIterations => &mut c.cuts_max_iterations,
                             FailureKind::NoDescent => &mut c.cuts_no_descent,
-                            FailureKind::Other => &mut c.cuts_other,
+                            FailureKind::Other | FailureKind::Interrupted => &mut c.cuts_other,
                         } += 1;
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
                             self.timing.total_s += t_start.elapsed().as_secs_f64();
