@@ -79,7 +79,8 @@ pub fn gcr(
     let mut ps: Vec<Vec<f64>> = Vec::new();
     let mut qs: Vec<Vec<f64>> = Vec::new();
     // Adds direction p (q = A p) after orthogonalizing q against the kept qs (MGS, the same
-    // combination applied to p), and steps x, r along it. False if p adds nothing.
+    // combination applied to p; repeated once if it cancelled most of q), and steps x, r along
+    // it. False if p adds nothing.
     let add = |mut p: Vec<f64>,
                mut q: Vec<f64>,
                ps: &mut Vec<Vec<f64>>,
@@ -88,14 +89,23 @@ pub fn gcr(
                r: &mut [f64]|
      -> bool {
         let q0 = norm(&q);
-        for _ in 0..2 {
+        let mut before = q0;
+        let mut nq = q0;
+        for pass in 0..2 {
             for (pi, qi) in ps.iter().zip(qs.iter()) {
                 let h = dot(&q, qi);
                 q.iter_mut().zip(qi).for_each(|(a, b)| *a -= h * b);
                 p.iter_mut().zip(pi).for_each(|(a, b)| *a -= h * b);
             }
+            nq = norm(&q);
+            // a second pass only where the first cancelled most of q (the DGKS criterion,
+            // η = 1/√2: "twice is enough"); at 1e5 unknowns and 40 kept directions the
+            // orthogonalization moves as much memory as the triangular solves
+            if pass == 0 && nq > std::f64::consts::FRAC_1_SQRT_2 * before {
+                break;
+            }
+            before = nq;
         }
-        let nq = norm(&q);
         if !(nq > 1e-6 * q0) || !nq.is_finite() {
             return false;
         }
