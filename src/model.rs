@@ -551,6 +551,14 @@ impl Model {
         {
             warnings.push("[perforation] is not used: wellbore.split = \"equal\" gives every cluster the same rate whatever its perforation friction".into());
         }
+        if case.linear_solver.backend() == "petsc"
+            && matches!(
+                case.solver.reuse_factorization,
+                Some(crate::case::ReuseFactorization::Step | crate::case::ReuseFactorization::Run)
+            )
+        {
+            warnings.push("solver.reuse_factorization is not used with linear_solver.backend = \"petsc\": every Newton iteration is solved by the KSP (preconditioner rebuilt)".into());
+        }
         let mut clusters = Vec::new();
         let mut cluster_dist = Vec::new();
         for (name, base, key) in &sources {

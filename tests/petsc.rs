@@ -303,3 +303,23 @@ fn two_mpi_ranks_give_the_history_of_one() {
     assert_eq!(lines, 1, "one summary line from rank 0: {t}");
     assert_same_history(&one, &two, 1e-8);
 }
+
+/// `solver.reuse_factorization` has no effect with the KSP backend: a case that sets it gets a
+/// warning naming the key (and none when it is left at its default).
+#[test]
+fn reuse_factorization_with_petsc_is_a_warning() {
+    let case = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let c =
+            monofrac::case::Case::load(&root().join("cases/kgd_toughness.toml"), &sets).unwrap();
+        monofrac::model::Model::new(c).unwrap().warnings
+    };
+    let petsc = "linear_solver.backend=\"petsc\"";
+    let named = |w: &[String]| w.iter().any(|w| w.contains("solver.reuse_factorization"));
+    assert!(named(&case(&[
+        petsc,
+        "solver.reuse_factorization=\"step\""
+    ])));
+    assert!(!named(&case(&[petsc])));
+    assert!(!named(&case(&["solver.reuse_factorization=\"step\""])));
+}
