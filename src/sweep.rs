@@ -557,11 +557,16 @@ pub fn sweep_command(
     figures(out, single_key, &pts, &dirs, &rows, nk).map_err(|e| (4, e))?;
     println!("written: {}", out.join("sweep.csv").display());
     if let Some(sig) = crate::interrupt::requested() {
-        let finished = done.iter().flatten().count();
+        let stopped = dirs
+            .iter()
+            .zip(&done)
+            .filter(|(d, f)| f.is_some() && row_status(d) == "interrupted")
+            .count();
+        let finished = done.iter().flatten().count() - stopped;
         return Err((
             crate::interrupt::exit_code(sig),
             format!(
-                "sweep interrupted by {} with {finished} of {} points in {} (the one running stopped at its last converged step); the same command resumes it and runs the rest",
+                "sweep interrupted by {}: {finished} of {} points finished, {stopped} stopped at their last converged step, rows in {}; the same command reruns the stopped ones and runs the rest",
                 crate::interrupt::name(sig),
                 pts.len(),
                 out.join("sweep.csv").display()
