@@ -7,7 +7,8 @@
 //! `summary.json` with status `"interrupted"`, then exits with 128 + the signal number (130,
 //! 143), as a shell reports a process the signal killed. A second signal ends the process at
 //! once, for a stop that hangs. A sweep starts no new point after the signal, and an interrupted
-//! point is run again when the sweep is resumed.
+//! point is run again when the sweep is resumed. MPI runs with several ranks keep the default
+//! action ([`install`]).
 //!
 //! Written with `signal-hook` (async-signal-safe registration of several actions per signal);
 //! the handlers only store to atomics.
@@ -20,8 +21,19 @@ static SIGNAL: AtomicI32 = AtomicI32::new(0);
 static ARMED: AtomicBool = AtomicBool::new(false);
 
 /// Installs the handlers of SIGINT and SIGTERM. A failure to install is not fatal: the process
-/// then keeps the default action (killed by the signal).
+/// then keeps the default action (killed by the signal). Not under an MPI launcher with more
+/// than one rank: the ranks run the same Newton iterations into collective solves, and a flag
+/// each one reads at its own moment could stop one rank an iteration before the others and
+/// leave them waiting; there the signal ends the run as before.
 pub fn install() {
+    let ranks = ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "MPI_LOCALNRANKS"]
+        .iter()
+        .find_map(|v| std::env::var(v).ok())
+        .and_then(|n| n.trim().parse::<u64>().ok())
+        .unwrap_or(1);
+    if ranks > 1 {
+        return;
+    }
     #[cfg(unix)]
     {
         use signal_hook::consts::{SIGINT, SIGTERM};
