@@ -58,11 +58,6 @@ pub fn requested() -> Option<i32> {
     }
 }
 
-/// Asks for a stop as a signal would (tests, embedding programs).
-pub fn request(signal: i32) {
-    SIGNAL.store(signal, Ordering::SeqCst);
-}
-
 /// Name of a stop signal: `SIGINT`, `SIGTERM`, else `signal N`.
 pub fn name(signal: i32) -> String {
     match signal {

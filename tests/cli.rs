@@ -437,8 +437,8 @@ fn sweep_schedule_runs_named_points_and_resumes() {
     assert!(!bad_out.join("sweep.csv").exists());
 }
 
-/// Starts the binary with `args` and sends it SIGTERM once `file` (relative to `out`) has at
-/// least `rows` lines; returns its output.
+/// Starts the binary with `args` and sends it SIGTERM once the file `watch` has at least `rows`
+/// lines; returns its output.
 fn terminate_when(args: &[&str], watch: &Path, rows: usize) -> Output {
     let child = std::process::Command::new(env!("CARGO_BIN_EXE_monofrac"))
         .args(args)
