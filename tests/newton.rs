@@ -103,13 +103,14 @@ fn secant_without_descent_is_retried_with_the_consistent_tangent() {
     );
 }
 
-/// `solver.reuse_factorization`: GMRES on the current Jacobian, preconditioned with the LU of
+/// `solver.reuse_factorization`: GCR on the current Jacobian, preconditioned with the LU of
 /// an earlier one, replaces most factorizations without changing the Newton iterates beyond
-/// the GMRES tolerance (1e-10 relative): the same steps, the same iteration counts (±1 where a
-/// step ends at the tolerance), the same
-/// fracture to 1e-8 (the Newton tolerance is 1e-8 on the scaled residual; the differences are
-/// the round-off of two convergent solves of one system). With one GMRES iteration allowed
-/// most solves fall back to a factorization, which must give the same answer again.
+/// the Krylov tolerance (1e-10 relative): the same steps, the same Newton iteration count to
+/// within 1 + 2 % (a step whose residual ends next to the Newton tolerance can take one
+/// iteration more or less), the same fracture to 1e-8 (the Newton tolerance is 1e-8 on the
+/// scaled residual; the differences are the round-off of two convergent solves of one system).
+/// With one Krylov iteration allowed most solves fall back to a factorization, which must give
+/// the same answer again.
 #[test]
 fn a_reused_factorization_gives_the_same_iterates_with_fewer_factorizations() {
     let run = |mode: &str, max_krylov: &str| {
@@ -149,16 +150,16 @@ fn a_reused_factorization_gives_the_same_iterates_with_fewer_factorizations() {
             c.newton_iterations,
             never.counters.newton_iterations
         );
-        assert!(c.krylov_solves > 0, "{mode}/{k}: GMRES never used");
+        assert!(c.krylov_solves > 0, "{mode}/{k}: GCR never used");
         assert_eq!(
             c.factorizations + c.reused_factorizations + c.krylov_solves - c.krylov_fallbacks,
             c.newton_iterations,
-            "{mode}/{k}: every iteration either factorizes or solves by GMRES"
+            "{mode}/{k}: every iteration either factorizes or solves by GCR"
         );
         if k == "1" {
             assert!(
                 c.krylov_fallbacks > 0,
-                "a single GMRES iteration never fell short"
+                "a single GCR iteration never fell short"
             );
         } else {
             assert!(

@@ -10,7 +10,7 @@ use super::{CscRef, LinearSolverError};
 
 /// What a Krylov solve achieved.
 #[derive(Clone, Copy, Debug)]
-pub struct GmresOutcome {
+pub struct KrylovOutcome {
     /// Krylov iterations (preconditioner applications).
     pub iterations: usize,
     /// ‖b − A x‖ / ‖b‖ of the returned x, recomputed from A (not the recurrence).
@@ -71,7 +71,7 @@ pub fn gcr(
     max_iterations: usize,
     recycled: &mut Recycled,
     keep: usize,
-) -> Result<GmresOutcome, LinearSolverError> {
+) -> Result<KrylovOutcome, LinearSolverError> {
     let n = a.n;
     x.iter_mut().for_each(|v| *v = 0.0);
     let beta = norm(b);
@@ -171,7 +171,7 @@ pub fn gcr(
         recycled.clear();
         return Err(LinearSolverError::NonFinite);
     }
-    Ok(GmresOutcome {
+    Ok(KrylovOutcome {
         iterations: k,
         relative_residual: res,
         converged: res <= tol,

@@ -1360,6 +1360,7 @@ impl Simulation {
                             FailureKind::TipAdvance => &mut c.cuts_tip_advance,
                             FailureKind::MaxIterations => &mut c.cuts_max_iterations,
                             FailureKind::NoDescent => &mut c.cuts_no_descent,
+                            // (an interrupted attempt returned above and is never cut)
                             FailureKind::Other | FailureKind::Interrupted => &mut c.cuts_other,
                         } += 1;
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
