@@ -287,6 +287,9 @@ pub fn extra_columns(m: &Model) -> Vec<String> {
             .map(String::from),
         );
     }
+    if m.law.is_some() {
+        v.extend(["branch_switches", "branch_reversals"].map(String::from));
+    }
     v.extend(m.probes.iter().map(|p| p.name.clone()));
     v
 }
@@ -325,6 +328,10 @@ fn extra_values(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetric
             met.branch_count as f64,
             met.final_angle_to_shmax_deg,
         ]);
+    }
+    if m.law.is_some() {
+        let b = rep.map(|r| r.branches).unwrap_or_default();
+        v.extend([b.switches as f64, b.reversals as f64]);
     }
     v.extend(m.probes.iter().map(|p| crate::probes::value(m, &sim.x, p)));
     v

@@ -47,3 +47,55 @@ fn a_45_degree_notch_turns_towards_shmax_more_sharply_at_higher_stress_differenc
         assert!(r.steps > 0 && r.tensile_failures > 0);
     }
 }
+
+/// `solver.front_freeze_on_reversal` (docs/stability.md "Fronts that hop"): freezing a front
+/// that hops between two positions and refreshing it from the converged state leaves the result
+/// where it was. The refresh bounds the frozen front's offset from the converged state's to 1 %
+/// of an element (1 mm at h = 0.1 m), so the broken tip moves by less than that and the inlet
+/// pressure by far less than 0.1 % (measured: 0.07 mm and 5e-5 relative; the Newton iterations
+/// fall from 361 to 183).
+#[test]
+fn freezing_a_hopping_front_keeps_the_result() {
+    use monofrac::run::{run_case, RunOptions};
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let out = std::env::temp_dir().join(format!("monofrac-hop-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let opts = RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let run = |on: bool| {
+        let sets: Vec<String> = [
+            "mesh.file=../meshes/reorientation_small.msh".to_string(),
+            "time.end=0.8".into(),
+            "time.output_times=[0.8]".into(),
+            format!("solver.front_freeze_on_reversal={on}"),
+        ]
+        .to_vec();
+        let r = run_case(
+            &root.join("cases/reorientation.toml"),
+            &sets,
+            &out.join(on.to_string()),
+            &opts,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        r.summary.final_metrics
+    };
+    let (off, on) = (run(false), run(true));
+    let dl = (on.half_length_m - off.half_length_m).abs();
+    assert!(
+        dl < 1e-3,
+        "half-length {} against {}",
+        on.half_length_m,
+        off.half_length_m
+    );
+    let dp = (on.net_pressure_pa - off.net_pressure_pa).abs() / off.net_pressure_pa;
+    assert!(
+        dp < 1e-3,
+        "net pressure {} against {}",
+        on.net_pressure_pa,
+        off.net_pressure_pa
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

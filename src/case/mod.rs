@@ -565,6 +565,12 @@ pub struct Solver {
     /// Newton iterations after which the fluid-loaded part of the interfaces stops following the
     /// iterate (default 12). Fewer stops front-point chatter sooner (docs/verification.md).
     pub front_freeze_iterations: Option<usize>,
+    /// Freeze the fluid-loaded part as soon as an element's front moves back against its
+    /// previous move within a solve (the front hopping between two positions), and refresh it
+    /// when the converged state would move it by more than 1 % of the element (default false:
+    /// it halves the Newton iterations of the reorientation scene and adds 60 % to those of the
+    /// free-path multi-cluster one, docs/stability.md).
+    pub front_freeze_on_reversal: Option<bool>,
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,

@@ -10,7 +10,12 @@
 //! and is limited so the process-zone tip advances at most `time.max_tip_advance_elements`
 //! interface elements per step.
 
+mod branches;
+
 use std::time::Instant;
+
+pub use branches::BranchStats;
+use branches::BranchTracker;
 
 use crate::assembly::Assembler;
 use crate::case::ReuseFactorization;
@@ -43,6 +48,8 @@ pub struct Settings {
     pub max_tip_advance: f64,
     /// Newton iterations after which the wet part of the interfaces stops following the iterate.
     pub freeze_cover_after: usize,
+    /// Also freeze it when a front reverses (`solver.front_freeze_on_reversal`).
+    pub freeze_cover_on_reversal: bool,
     /// Krylov solves (GCR) on a reused factorization (`solver.reuse_factorization`).
     pub reuse: ReuseFactorization,
     pub reuse_max_krylov: usize,
@@ -78,6 +85,7 @@ impl Settings {
             easy_iterations: t.easy_iterations.unwrap_or(5),
             max_tip_advance: t.max_tip_advance_elements.unwrap_or(10.0),
             freeze_cover_after: s.front_freeze_iterations.unwrap_or(FREEZE_COVER_AFTER),
+            freeze_cover_on_reversal: s.front_freeze_on_reversal.unwrap_or(false),
             reuse: s.reuse_factorization.unwrap_or_default(),
             reuse_max_krylov: s.reuse_max_krylov.unwrap_or(20),
         }
@@ -139,6 +147,32 @@ pub struct Counters {
     pub interfaces_inserted: usize,
     #[serde(default)]
     pub insertion_repeats: usize,
+    /// Branch switches of the interface points ([`BranchStats`]) over the Newton iterations of
+    /// the accepted steps, the reversals among them (a point back on a branch it left in the
+    /// same solve), and the reversals of the rejected attempts; the most switches of one point
+    /// in one accepted step.
+    #[serde(default)]
+    pub branch_switches: usize,
+    #[serde(default)]
+    pub branch_reversals: usize,
+    #[serde(default)]
+    pub branch_reversals_rejected: usize,
+    #[serde(default)]
+    pub branch_max_point_switches: usize,
+    /// The accepted steps' switches and reversals by kind: loading/unloading of the damage,
+    /// open/closed contact of the damaged part, stick/slip of its friction.
+    #[serde(default)]
+    pub loading_switches: usize,
+    #[serde(default)]
+    pub loading_reversals: usize,
+    #[serde(default)]
+    pub contact_switches: usize,
+    #[serde(default)]
+    pub contact_reversals: usize,
+    #[serde(default)]
+    pub slide_switches: usize,
+    #[serde(default)]
+    pub slide_reversals: usize,
 }
 
 /// What happened in one accepted step.
@@ -156,6 +190,8 @@ pub struct StepReport {
     pub newly_wet: usize,
     /// Scaled residual norms (u, p_f, p_m) at every Newton iterate of the accepted attempt.
     pub residual_history: Vec<[f64; 3]>,
+    /// Branch switches of the interface points over the accepted attempt's iterations.
+    pub branches: BranchStats,
 }
 
 /// Which way a step failed (what the step control and the counters act on).
@@ -190,6 +226,7 @@ struct NewtonResult {
     res_p: f64,
     res_m: f64,
     factor_s: f64,
+    branches: BranchStats,
 }
 
 /// Everything of a [`Simulation`] that evolves from step to step: what a checkpoint stores
@@ -275,6 +312,8 @@ pub struct Simulation {
     refresh_factorization: bool,
     /// Krylov directions of the earlier solves of this step attempt (GCR recycling).
     recycled: Recycled,
+    /// Branch switches of the interface points in the current Newton solve.
+    branch_tracker: BranchTracker,
     /// Print Newton iterations (environment variable `MONOFRAC_DEBUG`).
     pub debug: bool,
     #[allow(clippy::type_complexity)]
@@ -358,6 +397,7 @@ impl Simulation {
             factored_row_scale: Vec::new(),
             refresh_factorization: false,
             recycled: Recycled::default(),
+            branch_tracker: BranchTracker::default(),
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
             debug_flags: None,
         };
@@ -698,6 +738,16 @@ impl Simulation {
         // directional derivative of the merit is exactly −2 φ).
         let mut force_consistent = false;
         let mut history = Vec::new();
+        // The wet part of each interface element (its cover, the front located inside it)
+        // follows the iterate, but the Jacobian holds it fixed, so a front that hops between
+        // two positions is chased by Newton. It is frozen after `freeze_cover_after` iterations;
+        // with `freeze_cover_on_reversal` also as soon as a front moves back against its last
+        // move, and then refreshed from the converged state if that moves it by more than
+        // COVER_TOL, at most COVER_REFRESHES times (docs/stability.md "Fronts that hop").
+        let on_reversal = self.settings.freeze_cover_on_reversal;
+        let mut cover_frozen = false;
+        let mut cover_refreshes = 0;
+        let mut cover_move: Vec<[f64; 2]> = Vec::new();
         self.hist
             .wet_cover
             .resize(self.hist.damage.len(), [1.0, -1.0]);
@@ -706,10 +756,19 @@ impl Simulation {
             // Tangent: consistent (quadratic convergence) once the loading pattern of the
             // interface points has settled and full steps are accepted; secant while points are
             // still switching between elastic, softening, unloading and broken (robust).
-            let pattern = self.loading_pattern(x);
-            let secant =
-                !force_consistent && it > 0 && (pattern != prev_pattern || last_alpha < 1.0);
+            let pattern = self.branch_pattern(x);
+            let loading_changed = pattern.len() != prev_pattern.len()
+                || pattern
+                    .iter()
+                    .zip(&prev_pattern)
+                    .any(|(a, b)| (a ^ b) & branches::LOADING != 0);
+            let secant = !force_consistent && it > 0 && (loading_changed || last_alpha < 1.0);
             force_consistent = false;
+            if it == 0 {
+                self.branch_tracker.start(&pattern);
+            } else {
+                self.branch_tracker.observe(&pattern);
+            }
             prev_pattern = pattern;
             self.assemble_at(x, &x_old, t, dt, secant, true);
             let (ru, rp, rm) = self.norms(&self.assembler.residual);
@@ -768,6 +827,27 @@ impl Simulation {
                 && rp <= 1e3 * tol_p
                 && rm <= 1e3 * tol_m;
             if (ru <= self.settings.tol_u && rp <= tol_p && rm <= tol_m) || stalled {
+                if cover_frozen && cover_refreshes < COVER_REFRESHES {
+                    let mut c = self.hist.wet_cover.clone();
+                    update_cover(&self.model, &mut c, &self.hist.damage, x);
+                    let moved = c
+                        .iter()
+                        .zip(&self.hist.wet_cover)
+                        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+                        .fold(0.0, f64::max);
+                    if self.debug {
+                        eprintln!(
+                            "      frozen cover: the converged state moves it by {moved:.3e}"
+                        );
+                    }
+                    if moved > COVER_TOL {
+                        self.hist.wet_cover = c;
+                        cover_refreshes += 1;
+                        cover_frozen = false;
+                        history.clear();
+                        continue;
+                    }
+                }
                 return Ok(NewtonResult {
                     iterations: it,
                     history,
@@ -775,6 +855,7 @@ impl Simulation {
                     res_p: rp,
                     res_m: rm,
                     factor_s,
+                    branches: self.branch_tracker.stats(),
                 });
             }
             // Stagnation: no factor 2 on the residual (relative to its tolerance) over the
@@ -1005,10 +1086,30 @@ impl Simulation {
             }
             last_alpha = alpha;
             self.add_step(x, &dx, alpha);
-            // The wet part follows the iterate; frozen late in a hard step so Newton finishes
-            // on a fixed set instead of chasing a front that hops between two positions.
-            if it <= self.settings.freeze_cover_after {
-                update_cover(&self.model, &mut self.hist.wet_cover, &self.hist.damage, x);
+            // The wet part follows the iterate until it is frozen (above).
+            if it <= self.settings.freeze_cover_after && !cover_frozen {
+                if on_reversal {
+                    let old = self.hist.wet_cover.clone();
+                    update_cover(&self.model, &mut self.hist.wet_cover, &self.hist.damage, x);
+                    cover_move.resize(old.len(), [0.0; 2]);
+                    let mut reversed = false;
+                    for (e, (a, b)) in self.hist.wet_cover.iter().zip(&old).enumerate() {
+                        for s in 0..2 {
+                            let d = a[s] - b[s];
+                            if d.abs() > REVERSAL_TOL {
+                                if d * cover_move[e][s] < 0.0 {
+                                    reversed = true;
+                                }
+                                cover_move[e][s] = d;
+                            }
+                        }
+                    }
+                    if reversed {
+                        cover_frozen = true;
+                    }
+                } else {
+                    update_cover(&self.model, &mut self.hist.wet_cover, &self.hist.damage, x);
+                }
             }
             last_dx = (0..n)
                 .map(|i| (alpha * dx[i] / self.scale_col[i]).abs())
@@ -1016,26 +1117,34 @@ impl Simulation {
         }
     }
 
-    /// Loading state of every interface point at `x`: 0 elastic or unloading, 1 softening,
-    /// 2 fully broken.
-    fn loading_pattern(&self, x: &[f64]) -> Vec<u8> {
+    /// Branch of every interface point's law at `x` ([`branches::code`]): the loading state
+    /// (0 elastic or unloading, 1 softening, 2 fully broken; what the choice of the secant
+    /// tangent looks at), whether its damaged part is in contact and whether its friction
+    /// slides.
+    fn branch_pattern(&self, x: &[f64]) -> Vec<u8> {
         let Some(law) = &self.model.law else {
             return Vec::new();
         };
         let geo = &self.model.geo;
         let mut out = Vec::with_capacity(3 * geo.elems.len());
         for e in 0..geo.elems.len() {
+            let law = law.at(&self.model.strength, e);
             for k in 0..geo.elems[e].npt {
                 let j = geo.jump(e, k, x);
                 let d0 = self.hist.damage[e][k];
-                let r = law.at(&self.model.strength, e).respond(j[0], j[1], d0);
-                out.push(if r.damage >= 1.0 {
+                let sp = self.hist.slip_p[e][k];
+                let r = law.respond_full(j[0], j[1], d0, sp, false, f64::INFINITY);
+                let loading = if r.damage >= 1.0 {
                     2
                 } else if r.damage > d0 {
                     1
                 } else {
                     0
-                });
+                };
+                let closed = r.damage > 0.0 && j[1] < 0.0;
+                let frictional = law.friction > 0.0 || law.residual_cohesion > 0.0;
+                let sliding = closed && frictional && r.plastic_slip != sp;
+                out.push(branches::code(loading, closed, sliding));
             }
         }
         out
@@ -1074,7 +1183,7 @@ impl Simulation {
     pub fn try_step_with(&mut self, dt: f64, predictor: bool) -> Result<StepReport, NewtonFailure> {
         let t = self.t + dt;
         let mut x = self.initial_guess(dt, predictor);
-        let mut r = self.newton(&mut x, t, dt)?;
+        let mut r = self.newton_counted(&mut x, t, dt)?;
         let mut dmg = self.trial_damage(&x, dt);
         // on-demand insertion: the edges around the damaged points and those the converged
         // state brings to the threshold get their interfaces; if one is past onset the step
@@ -1098,9 +1207,10 @@ impl Simulation {
             repeats += 1;
             self.counters.insertion_repeats += 1;
             x = self.initial_guess(dt, predictor);
-            let it = r.iterations;
-            r = self.newton(&mut x, t, dt)?;
+            let (it, br) = (r.iterations, r.branches);
+            r = self.newton_counted(&mut x, t, dt)?;
             r.iterations += it;
+            r.branches = r.branches.merged(br);
             dmg = self.trial_damage(&x, dt);
         }
         let newly_wet = (0..self.hist.wet.len())
@@ -1114,6 +1224,7 @@ impl Simulation {
             })
             .count();
         if newly_wet as f64 > self.settings.max_tip_advance && dt > self.settings.dt_min * 1.0001 {
+            self.counters.branch_reversals_rejected += r.branches.reversals;
             return Err(NewtonFailure {
                 kind: FailureKind::TipAdvance,
                 reason: format!(
@@ -1131,6 +1242,20 @@ impl Simulation {
             + self.model.matrix_inflow_rate)
             * dt;
         self.commit(x, dmg, dt);
+        self.counters.branch_switches += r.branches.switches;
+        self.counters.branch_reversals += r.branches.reversals;
+        let k = &r.branches.by_kind;
+        let c = &mut self.counters;
+        c.loading_switches += k[0][0];
+        c.loading_reversals += k[0][1];
+        c.contact_switches += k[1][0];
+        c.contact_reversals += k[1][1];
+        c.slide_switches += k[2][0];
+        c.slide_reversals += k[2][1];
+        self.counters.branch_max_point_switches = self
+            .counters
+            .branch_max_point_switches
+            .max(r.branches.max_point_switches);
         Ok(StepReport {
             t,
             dt,
@@ -1142,6 +1267,19 @@ impl Simulation {
             factor_s: r.factor_s,
             newly_wet,
             residual_history: r.history,
+            branches: r.branches,
+        })
+    }
+
+    /// [`Simulation::newton`], counting the branch reversals of a failed solve.
+    fn newton_counted(
+        &mut self,
+        x: &mut [f64],
+        t: f64,
+        dt: f64,
+    ) -> Result<NewtonResult, NewtonFailure> {
+        self.newton(x, t, dt).inspect_err(|_| {
+            self.counters.branch_reversals_rejected += self.branch_tracker.stats().reversals;
         })
     }
 
@@ -1401,6 +1539,16 @@ const MAX_INSERTION_REPEATS: usize = 4;
 /// Default Newton iterations after which the wet part of the interface stops following the
 /// iterate (`solver.front_freeze_iterations`).
 const FREEZE_COVER_AFTER: usize = 12;
+
+/// Movement of a front inside its element (in the element's coordinate ξ ∈ [−1, 1], so 0.02 is
+/// 1 % of the element) below which it counts as still: no reversal, no refresh.
+const COVER_TOL: f64 = 0.02;
+
+/// Smallest movement of a front (in ξ) that counts as a move when looking for reversals.
+const REVERSAL_TOL: f64 = 1e-3;
+
+/// Refreshes of a frozen cover from the converged state within one solve.
+const COVER_REFRESHES: usize = 2;
 
 /// Recomputes the wet part of every interface element from the iterate `x`: the points whose
 /// trial damage is positive, with each front (a wet point next to a dry one) placed where the
