@@ -58,6 +58,10 @@ pub struct FractureMetrics {
     pub chord_length_m: f64,
     #[serde(default)]
     pub tortuosity: f64,
+    /// Deflection: the angle (degrees, 0…90) between S_Hmax and that chord, from the
+    /// injection point to the farthest fully broken point connected to it.
+    #[serde(default)]
+    pub deflection_deg: f64,
     /// Ends of the broken network connected to the injection point (nodes where one broken
     /// element ends, the injection point excluded): 1 per straight wing, one more per branch.
     #[serde(default)]
@@ -105,6 +109,10 @@ pub struct ClusterMetrics {
     pub net_pressure_pa: f64,
     pub inlet_aperture_m: f64,
     pub branch_count: usize,
+    /// Angle (degrees, 0…90) between S_Hmax and the chord from the cluster to the farthest
+    /// fully broken point of its fracture: how far the fracture deflected.
+    #[serde(default)]
+    pub deflection_deg: f64,
     /// Fluid stored in the cluster's fracture, whole fracture (m² per m of height).
     pub volume_m2: f64,
 }
@@ -202,6 +210,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
             net_pressure_pa: mc.net_pressure_pa,
             inlet_aperture_m: mc.inlet_aperture_m,
             branch_count: mc.branch_count,
+            deflection_deg: mc.deflection_deg,
             volume_m2: mc.fracture_volume_model / share,
         })
         .collect();
@@ -218,6 +227,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
         m.net_pressure_pa = longest.net_pressure_pa;
         m.chord_length_m = longest.chord_length_m;
         m.tortuosity = longest.tortuosity;
+        m.deflection_deg = longest.deflection_deg;
         m.final_angle_to_shmax_deg = longest.final_angle_to_shmax_deg;
         m.equivalent_length_m = longest.equivalent_length_m;
         m.connected_length_m = longest.connected_length_m;
@@ -360,6 +370,7 @@ fn cluster_metrics(
     // chord and tortuosity of the broken network connected to the injection point
     let x_inj = model.mesh.nodes[model.mesh.interfaces.pnode_base[ip.pnode]];
     let mut connected_length = 0.0;
+    let mut far = x_inj;
     for e in 0..ne {
         let g = &geo.elems[e];
         if !(broken(e) && reached[g.pnodes[0]] && reached[g.pnodes[1]]) {
@@ -368,11 +379,17 @@ fn cluster_metrics(
         connected_length += g.length;
         for k in 0..g.npt {
             let d = ((g.x[k][0] - x_inj[0]).powi(2) + (g.x[k][1] - x_inj[1]).powi(2)).sqrt();
-            m.chord_length_m = m.chord_length_m.max(d);
+            if d > m.chord_length_m {
+                m.chord_length_m = d;
+                far = g.x[k];
+            }
         }
     }
     if m.chord_length_m > 0.0 {
         m.tortuosity = connected_length / wings / m.chord_length_m;
+        let chord = (far[1] - x_inj[1]).atan2(far[0] - x_inj[0]).to_degrees();
+        let d = (chord - model.case.stress.shmax_azimuth_deg).rem_euclid(180.0);
+        m.deflection_deg = d.min(180.0 - d);
     }
     m.connected_length_m = connected_length;
     broken_paths(model, broken, &conducts, &reached, ip.pnode, m);

@@ -213,7 +213,7 @@ pub fn point_dir(point: &[(String, String)]) -> String {
 }
 
 /// Columns of `sweep.csv` after the varied keys: (header, path in summary.json).
-const COLUMNS: [(&str, &str); 16] = [
+const COLUMNS: [(&str, &str); 17] = [
     ("status", "status"),
     ("time_reached_s", "time_reached_s"),
     ("steps", "steps"),
@@ -229,12 +229,14 @@ const COLUMNS: [(&str, &str); 16] = [
     ("shear_failures", "shear_failures"),
     ("final_angle_to_shmax_deg", "final_angle_to_shmax_deg"),
     ("tortuosity", "tortuosity"),
+    ("deflection_deg", "final_metrics.deflection_deg"),
     ("mass_balance_error", "mass_balance_error"),
 ];
 
 /// One point's row: the values of [`COLUMNS`] read from its `summary.json` (empty where the
 /// run wrote none, e.g. it failed before its first step), then the whole-fracture length of
-/// each of `clusters` and the middle cluster's share of their sum (odd cluster counts).
+/// each of `clusters`, the middle cluster's share of their sum (odd cluster counts) and the
+/// clusters' mean deflection (degrees from S_Hmax).
 fn row(dir: &Path, clusters: &[String]) -> Vec<String> {
     let v: Option<serde_json::Value> = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
@@ -243,19 +245,22 @@ fn row(dir: &Path, clusters: &[String]) -> Vec<String> {
     if clusters.is_empty() {
         return r;
     }
-    let lengths: Vec<Option<f64>> = clusters
-        .iter()
-        .map(|c| {
-            v.as_ref()?
-                .get("final_metrics")?
-                .get("clusters")?
-                .as_array()?
-                .iter()
-                .find(|x| x.get("name").and_then(|n| n.as_str()) == Some(c))?
-                .get("length_m")?
-                .as_f64()
-        })
-        .collect();
+    let per = |key: &str| -> Vec<Option<f64>> {
+        clusters
+            .iter()
+            .map(|c| {
+                v.as_ref()?
+                    .get("final_metrics")?
+                    .get("clusters")?
+                    .as_array()?
+                    .iter()
+                    .find(|x| x.get("name").and_then(|n| n.as_str()) == Some(c))?
+                    .get(key)?
+                    .as_f64()
+            })
+            .collect()
+    };
+    let lengths = per("length_m");
     r.extend(
         lengths
             .iter()
@@ -270,6 +275,12 @@ fn row(dir: &Path, clusters: &[String]) -> Vec<String> {
             String::new()
         },
     );
+    let defl: Vec<f64> = per("deflection_deg").into_iter().flatten().collect();
+    r.push(if defl.len() == clusters.len() {
+        format!("{:.6e}", defl.iter().sum::<f64>() / defl.len() as f64)
+    } else {
+        String::new()
+    });
     r
 }
 
@@ -459,6 +470,7 @@ pub fn sweep_command(
     header.extend(clusters.iter().map(|c| format!("length_m_{c}")));
     if n_clusters > 1 {
         header.push("middle_share".into());
+        header.push("mean_deflection_deg".into());
     }
     let key_cells = |p: &Point| -> Vec<String> {
         let mut r = Vec::new();

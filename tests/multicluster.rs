@@ -292,3 +292,55 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
     );
     assert!(r.summary.mass_balance_error < 1e-8);
 }
+
+/// The paper's stress-difference trend on free paths (docs/study.md "Free-path studies"):
+/// `cases/multicluster_free.toml` on its coarse mesh (h = 2 m), 30 s, on-demand insertion, at
+/// S_Hmax − S_hmin = 2 MPa and at the baseline's 7 MPa. At low anisotropy the stress shadows of
+/// the neighbours turn the fractures away from S_Hmax; at 7 MPa the in-situ stress holds them to
+/// it. Measured: the clusters' chords are 26°, 23.5° and 31.6° from S_Hmax at 2 MPa, 5.8°, 0°
+/// (the middle one has not left its notch) and 5.8° at 7 MPa. Asserted: the mean deflection
+/// at 2 MPa exceeds the one at 7 MPa by more than 12°, twice the direction a 2 m element
+/// resolves over a 20 m fracture (atan(2/20) ≈ 6°); the two runs go in parallel.
+#[test]
+fn free_paths_deflect_more_at_low_stress_difference() {
+    let opts = RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let deflection = |shmax: &str| {
+        let out =
+            std::env::temp_dir().join(format!("monofrac-mc-{}-defl-{shmax}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        let sets: Vec<String> = [
+            "mesh.file=../meshes/multicluster_free_coarse.msh",
+            "mesh.insertion=\"on_demand\"",
+            &format!("stress.shmax_compressive={shmax}"),
+            "time.end=30",
+            "time.output_times=[30.0]",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        let r = run_case(
+            &root().join("cases/multicluster_free.toml"),
+            &sets,
+            &out,
+            &opts,
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+        let c = &r.summary.final_metrics.clusters;
+        let _ = std::fs::remove_dir_all(&out);
+        let d: Vec<f64> = c.iter().map(|c| c.deflection_deg).collect();
+        (d.iter().sum::<f64>() / d.len() as f64, d)
+    };
+    let ((low, dl), (base, db)) = std::thread::scope(|s| {
+        let a = s.spawn(|| deflection("12e6"));
+        let b = s.spawn(|| deflection("17e6"));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    assert!(
+        low - base > 12.0,
+        "deflections {dl:?} at 2 MPa, {db:?} at 7 MPa (degrees from S_Hmax)"
+    );
+}
