@@ -58,8 +58,9 @@ pub struct FractureMetrics {
     pub chord_length_m: f64,
     #[serde(default)]
     pub tortuosity: f64,
-    /// Deflection: the angle (degrees, 0…90) between S_Hmax and that chord, from the
-    /// injection point to the farthest fully broken point connected to it.
+    /// Deflection: the angle (degrees, 0…90) between S_Hmax and the chord of
+    /// `chord_length_m`, from the injection point to the farthest fully broken point connected
+    /// to it.
     #[serde(default)]
     pub deflection_deg: f64,
     /// Ends of the broken network connected to the injection point (nodes where one broken

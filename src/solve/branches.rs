@@ -140,14 +140,14 @@ mod tests {
         let soft = code(1, false, false);
         let slide = code(1, true, true);
         t.start(&[el, el, soft]);
-        // point 0 starts softening, point 2 closes and slides
+        // point 0 starts softening, point 2 closes and starts to slide
         t.observe(&[soft, el, slide]);
         let st = t.stats();
         assert_eq!(
             (st.switches, st.reversals, st.max_point_switches),
             (2, 0, 1)
         );
-        // point 0 started softening, point 2 (softening still) closed and started to slide
+        // point 2's loading did not change (softening before and after)
         assert_eq!(st.by_kind, [[1, 0], [1, 0], [1, 0]]);
         // point 0 goes back to elastic: a reversal; point 2 stays
         t.observe(&[el, el, slide]);

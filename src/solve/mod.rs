@@ -1540,8 +1540,9 @@ const MAX_INSERTION_REPEATS: usize = 4;
 /// iterate (`solver.front_freeze_iterations`).
 const FREEZE_COVER_AFTER: usize = 12;
 
-/// Movement of a front inside its element (in the element's coordinate ξ ∈ [−1, 1], so 0.02 is
-/// 1 % of the element) below which it counts as still: no reversal, no refresh.
+/// Offset of a frozen front from the converged state's (in the element's coordinate
+/// ξ ∈ [−1, 1], so 0.02 is 1 % of the element) up to which the frozen front is accepted; beyond
+/// it the front is refreshed and Newton goes on.
 const COVER_TOL: f64 = 0.02;
 
 /// Smallest movement of a front (in ξ) that counts as a move when looking for reversals.
