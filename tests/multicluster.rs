@@ -257,29 +257,14 @@ fn the_network_grows_with_the_pump_rate() {
 /// from the start they would leave their pressures floating (a singular first step).
 #[test]
 fn free_paths_from_three_clusters_break_out_of_their_notches() {
-    let out = std::env::temp_dir().join(format!("monofrac-mc-{}-free", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let sets: Vec<String> = [
-        "mesh.file=../meshes/multicluster_free_coarse.msh",
-        "time.end=6",
-        "time.output_times=[6.0]",
-        "wellbore.split=equal",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let opts = RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
-    let r = run_case(
-        &root().join("cases/multicluster_free.toml"),
-        &sets,
-        &out,
-        &opts,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let r = run_free(
+        "free",
+        &[
+            "time.end=6",
+            "time.output_times=[6.0]",
+            "wellbore.split=equal",
+        ],
+    );
     let c = &r.summary.final_metrics.clusters;
     let half: Vec<f64> = c.iter().map(|c| c.half_length_m).collect();
     assert!(
@@ -293,6 +278,29 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
     assert!(r.summary.mass_balance_error < 1e-8);
 }
 
+/// `cases/multicluster_free.toml` on its coarse mesh (h = 2 m) with the overrides `extra`, in a
+/// folder of its own (`tag`), removed afterwards.
+fn run_free(tag: &str, extra: &[&str]) -> RunResult {
+    let out = std::env::temp_dir().join(format!("monofrac-mc-{}-{tag}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let mut sets = vec!["mesh.file=../meshes/multicluster_free_coarse.msh".to_string()];
+    sets.extend(extra.iter().map(|s| s.to_string()));
+    let opts = RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let r = run_case(
+        &root().join("cases/multicluster_free.toml"),
+        &sets,
+        &out,
+        &opts,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let _ = std::fs::remove_dir_all(&out);
+    r
+}
+
 /// The paper's stress-difference trend on free paths (docs/study.md "Free-path studies"):
 /// `cases/multicluster_free.toml` on its coarse mesh (h = 2 m), 30 s, on-demand insertion, at
 /// S_Hmax − S_hmin = 2 MPa and at the baseline's 7 MPa. At low anisotropy the stress shadows of
@@ -303,35 +311,23 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
 /// resolves over a 20 m fracture (atan(2/20) ≈ 6°); the two runs go in parallel.
 #[test]
 fn free_paths_deflect_more_at_low_stress_difference() {
-    let opts = RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
     let deflection = |shmax: &str| {
-        let out =
-            std::env::temp_dir().join(format!("monofrac-mc-{}-defl-{shmax}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&out);
-        let sets: Vec<String> = [
-            "mesh.file=../meshes/multicluster_free_coarse.msh",
-            "mesh.insertion=\"on_demand\"",
-            &format!("stress.shmax_compressive={shmax}"),
-            "time.end=30",
-            "time.output_times=[30.0]",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        let r = run_case(
-            &root().join("cases/multicluster_free.toml"),
-            &sets,
-            &out,
-            &opts,
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
-        let c = &r.summary.final_metrics.clusters;
-        let _ = std::fs::remove_dir_all(&out);
-        let d: Vec<f64> = c.iter().map(|c| c.deflection_deg).collect();
+        let r = run_free(
+            &format!("defl-{shmax}"),
+            &[
+                "mesh.insertion=\"on_demand\"",
+                &format!("stress.shmax_compressive={shmax}"),
+                "time.end=30",
+                "time.output_times=[30.0]",
+            ],
+        );
+        let d: Vec<f64> = r
+            .summary
+            .final_metrics
+            .clusters
+            .iter()
+            .map(|c| c.deflection_deg)
+            .collect();
         (d.iter().sum::<f64>() / d.len() as f64, d)
     };
     let ((low, dl), (base, db)) = std::thread::scope(|s| {
