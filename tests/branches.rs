@@ -7,31 +7,21 @@
 //! broke. Without friction there is no stick/slip branch. The history's per-step columns add up
 //! to the summary's totals.
 
-use std::path::PathBuf;
+mod common;
 
 use monofrac::output::history::read_history;
-use monofrac::run::{run_case, RunOptions};
 
 #[test]
 fn a_propagating_crack_reports_its_loading_switches() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let out = std::env::temp_dir().join(format!("monofrac-branches-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let sets: Vec<String> = [
-        "time.end=4",
-        "time.output_times=[4.0]",
-        "verify.times=[4.0]",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let opts = RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
-    let r = run_case(&root.join("cases/kgd_toughness.toml"), &sets, &out, &opts)
-        .unwrap_or_else(|e| panic!("{e}"));
+    let (r, out) = common::run_quiet(
+        "kgd_toughness",
+        &[
+            "time.end=4",
+            "time.output_times=[4.0]",
+            "verify.times=[4.0]",
+        ],
+        "branches",
+    );
     let c = &r.summary.counters;
     // fully broken points at the end: three per broken P2 interface element at least the
     // broken length over the element size (h = 0.15 m on the path), minus the 1 m notch that

@@ -12,6 +12,8 @@
 //! with leak-off a waiting cluster also leaks its notch pressure into the matrix). The tests
 //! assert what does not hang on that edge.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use monofrac::run::{run_case, RunOptions, RunResult};
@@ -281,22 +283,9 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
 /// `cases/multicluster_free.toml` on its coarse mesh (h = 2 m) with the overrides `extra`, in a
 /// folder of its own (`tag`), removed afterwards.
 fn run_free(tag: &str, extra: &[&str]) -> RunResult {
-    let out = std::env::temp_dir().join(format!("monofrac-mc-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let mut sets = vec!["mesh.file=../meshes/multicluster_free_coarse.msh".to_string()];
-    sets.extend(extra.iter().map(|s| s.to_string()));
-    let opts = RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
-    let r = run_case(
-        &root().join("cases/multicluster_free.toml"),
-        &sets,
-        &out,
-        &opts,
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    let mut sets = vec!["mesh.file=../meshes/multicluster_free_coarse.msh"];
+    sets.extend_from_slice(extra);
+    let (r, out) = common::run_quiet("multicluster_free", &sets, tag);
     let _ = std::fs::remove_dir_all(&out);
     r
 }

@@ -13,6 +13,8 @@
 //! lets the wings reach its edge, which is why the turn is measured near the notch; the
 //! default mesh's three-point ladder is `monofrac verify reorientation` (docs/verification.md).
 
+mod common;
+
 use std::path::PathBuf;
 
 #[test]
@@ -56,30 +58,19 @@ fn a_45_degree_notch_turns_towards_shmax_more_sharply_at_higher_stress_differenc
 /// fall from 361 to 183).
 #[test]
 fn freezing_a_hopping_front_keeps_the_result() {
-    use monofrac::run::{run_case, RunOptions};
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let out = std::env::temp_dir().join(format!("monofrac-hop-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let opts = RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
     let run = |on: bool| {
-        let sets: Vec<String> = [
-            "mesh.file=../meshes/reorientation_small.msh".to_string(),
-            "time.end=0.8".into(),
-            "time.output_times=[0.8]".into(),
-            format!("solver.front_freeze_on_reversal={on}"),
-        ]
-        .to_vec();
-        let r = run_case(
-            &root.join("cases/reorientation.toml"),
-            &sets,
-            &out.join(on.to_string()),
-            &opts,
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
+        let freeze = format!("solver.front_freeze_on_reversal={on}");
+        let (r, out) = common::run_quiet(
+            "reorientation",
+            &[
+                "mesh.file=../meshes/reorientation_small.msh",
+                "time.end=0.8",
+                "time.output_times=[0.8]",
+                &freeze,
+            ],
+            &format!("hop-{on}"),
+        );
+        let _ = std::fs::remove_dir_all(&out);
         r.summary.final_metrics
     };
     let (off, on) = (run(false), run(true));
@@ -97,5 +88,4 @@ fn freezing_a_hopping_front_keeps_the_result() {
         on.net_pressure_pa,
         off.net_pressure_pa
     );
-    let _ = std::fs::remove_dir_all(&out);
 }

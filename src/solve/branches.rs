@@ -21,6 +21,19 @@ pub fn code(loading: u8, closed: bool, sliding: bool) -> u8 {
     (loading & LOADING) | if closed { CLOSED } else { 0 } | if sliding { SLIDING } else { 0 }
 }
 
+/// The branch a code stands for (debug output): `elastic/unloading`, `softening closed sliding`, ….
+pub fn describe(c: u8) -> String {
+    let mut s =
+        ["elastic/unloading", "softening", "broken"][(c & LOADING).min(2) as usize].to_string();
+    if c & CLOSED != 0 {
+        s.push_str(" closed");
+    }
+    if c & SLIDING != 0 {
+        s.push_str(" sliding");
+    }
+    s
+}
+
 /// Which value of each kind a code holds, as a bit of the per-point `seen` mask: loading
 /// values 0–2 in bits 0–2, contact (open, closed) in bits 3–4, slide (stick, slide) in bits 5–6.
 fn kind_bits(c: u8) -> [u8; 3] {
@@ -212,5 +225,10 @@ mod tests {
         all.dedup();
         assert_eq!(all.len(), n);
         assert!(all.iter().all(|&c| c < 16));
+        let mut names: Vec<String> = all.iter().map(|&c| describe(c)).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), n, "{names:?}");
+        assert_eq!(describe(code(1, true, true)), "softening closed sliding");
     }
 }

@@ -316,8 +316,6 @@ pub struct Simulation {
     branch_tracker: BranchTracker,
     /// Print Newton iterations (environment variable `MONOFRAC_DEBUG`).
     pub debug: bool,
-    #[allow(clippy::type_complexity)]
-    debug_flags: Option<Vec<(usize, usize, (bool, bool, bool), [f64; 2], f64)>>,
 }
 
 impl Simulation {
@@ -399,7 +397,6 @@ impl Simulation {
             recycled: Recycled::default(),
             branch_tracker: BranchTracker::default(),
             debug: std::env::var_os("MONOFRAC_DEBUG").is_some(),
-            debug_flags: None,
         };
         sim.iface_on = iface_on;
         sim.front = sim.front_position(&sim.hist.wet.clone());
@@ -769,34 +766,40 @@ impl Simulation {
             } else {
                 self.branch_tracker.observe(&pattern);
             }
-            prev_pattern = pattern;
             self.assemble_at(x, &x_old, t, dt, secant, true);
             let (ru, rp, rm) = self.norms(&self.assembler.residual);
             history.push([ru, rp, rm]);
             if self.debug {
                 eprintln!("    newton t={t:.5e} dt={dt:.3e} it={it} |R_u|={ru:.3e} |R_p|={rp:.3e}");
-                if let Some(law) = self.model.law {
+                let same_points = pattern.len() == prev_pattern.len();
+                if let Some(law) = self.model.law.filter(|_| same_points) {
+                    // the points that changed branch since the last iterate
                     let geo = &self.model.geo;
-                    let mut flags = Vec::new();
+                    let mut i = 0;
                     for e in 0..geo.elems.len() {
                         for k in 0..geo.elems[e].npt {
-                            let j = geo.jump(e, k, x);
-                            let d0 = self.hist.damage[e][k];
-                            let r = law.at(&self.model.strength, e).respond(j[0], j[1], d0);
-                            let f = (j[1] >= 0.0, r.damage > d0, r.damage >= 1.0);
-                            flags.push((e, k, f, j, r.damage));
-                        }
-                    }
-                    if let Some(prev) = &self.debug_flags {
-                        for (a, b) in prev.iter().zip(&flags) {
-                            if a.2 != b.2 {
-                                eprintln!("      switch e={} k={} open {}->{} loading {}->{} broken {}->{}  jump=({:.3e},{:.3e}) D={:.6}", b.0, b.1, a.2 .0, b.2 .0, a.2 .1, b.2 .1, a.2 .2, b.2 .2, b.3[0], b.3[1], b.4);
+                            if pattern[i] != prev_pattern[i] {
+                                let j = geo.jump(e, k, x);
+                                let d = law.at(&self.model.strength, e).respond(
+                                    j[0],
+                                    j[1],
+                                    self.hist.damage[e][k],
+                                );
+                                eprintln!(
+                                    "      switch e={e} k={k} {} -> {}  jump=({:.3e},{:.3e}) D={:.6}",
+                                    branches::describe(prev_pattern[i]),
+                                    branches::describe(pattern[i]),
+                                    j[0],
+                                    j[1],
+                                    d.damage
+                                );
                             }
+                            i += 1;
                         }
                     }
-                    self.debug_flags = Some(flags);
                 }
             }
+            prev_pattern = pattern;
             if let Some(sig) = crate::interrupt::requested() {
                 return Err(NewtonFailure {
                     kind: FailureKind::Interrupted,

@@ -31,3 +31,19 @@ pub fn case(name: &str, sets: &[&str]) -> monofrac::case::Case {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     monofrac::case::Case::load(&root().join("cases").join(format!("{name}.toml")), &sets).unwrap()
 }
+
+/// Runs the shipped case `cases/NAME.toml` in-process with `--set` overrides into a fresh
+/// temporary folder (`tag`), quiet and without field output; returns the result and the folder
+/// (the caller removes it).
+pub fn run_quiet(name: &str, sets: &[&str], tag: &str) -> (monofrac::run::RunResult, PathBuf) {
+    let out = tmp(tag);
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let opts = monofrac::run::RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let path = root().join("cases").join(format!("{name}.toml"));
+    let r = monofrac::run::run_case(&path, &sets, &out, &opts).unwrap_or_else(|e| panic!("{e}"));
+    (r, out)
+}
