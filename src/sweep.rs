@@ -406,6 +406,17 @@ pub fn sweep_command(
     if jobs == 0 {
         return Err((2, "sweep: --jobs must be at least 1".into()));
     }
+    for (i, v) in vary.iter().enumerate() {
+        if vary[..i].iter().any(|w| w.key == v.key) {
+            return Err((
+                2,
+                format!(
+                    "sweep: --vary {} is given twice; list all its values in one --vary {}=v1,v2,...",
+                    v.key, v.key
+                ),
+            ));
+        }
+    }
     let pts = sweep_points(&schedule, vary);
     // validate every point before running any
     let point_sets = |p: &Point| -> Vec<String> {

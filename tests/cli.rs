@@ -324,6 +324,20 @@ fn sweep_runs_every_point_and_tabulates_them() {
     assert_input_error(&o, &["injection.rat"]);
     assert!(!bad.join("sweep.csv").exists());
 
+    // the same key varied twice (a grid of a key against itself): nothing runs
+    let o = monofrac(&[
+        "sweep",
+        "cases/kgd_toughness.toml",
+        "--vary",
+        "injection.rate=1e-3,2e-3",
+        "--vary",
+        "injection.rate=3e-3",
+        "--out",
+        bad.to_str().unwrap(),
+    ]);
+    assert_input_error(&o, &["--vary injection.rate is given twice"]);
+    assert!(!bad.join("sweep.csv").exists());
+
     // a point that cannot converge (2 Newton iterations allowed, no step cuts): failed row
     let f = d.join("fail");
     let o = sweep(
