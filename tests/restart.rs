@@ -28,14 +28,17 @@ fn run(case: &str, out: &Path, sets: &[&str], extra: &[&str]) -> Output {
     monofrac(&args)
 }
 
-/// Rows of `b` whose time is > `from` equal the rows of `a` at the same times (1e-10 relative),
+/// Rows of `b` whose time is after `from` equal the rows of `a` at the same times (1e-10 relative),
 /// and both end at the same time with the same number of rows after `from`.
 fn assert_same_history(a: &Path, b: &Path, from: f64) {
     let (ha, ca) = read_history(&a.join("history.csv")).unwrap();
     let (hb, cb) = read_history(&b.join("history.csv")).unwrap();
     assert_eq!(ha, hb, "history headers differ");
-    let ia: Vec<usize> = (0..ca[0].len()).filter(|&i| ca[0][i] > from).collect();
-    let ib: Vec<usize> = (0..cb[0].len()).filter(|&i| cb[0][i] > from).collect();
+    // history.csv holds 11 significant digits: the restarted run's first row (t = from, dt = 0)
+    // can read back up to half a unit of the 11th digit above the checkpoint's exact time
+    let after = from + 1e-9 * from.abs().max(1.0);
+    let ia: Vec<usize> = (0..ca[0].len()).filter(|&i| ca[0][i] > after).collect();
+    let ib: Vec<usize> = (0..cb[0].len()).filter(|&i| cb[0][i] > after).collect();
     assert!(ia.len() > 3, "too few rows after the checkpoint");
     assert_eq!(ia.len(), ib.len(), "rows after t = {from}");
     for (col, name) in ha.iter().enumerate() {
