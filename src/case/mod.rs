@@ -584,6 +584,11 @@ pub struct Solver {
     /// its own Jacobian instead (default 20; more than half of them also refreshes it for the
     /// next iteration).
     pub reuse_max_krylov: Option<usize>,
+    /// Elements a step damages for the first time join the wetted set in that same step
+    /// (the step is solved again with them wet), so their leak-off since their wetting time is
+    /// taken from the fracture in the step that wets them instead of the next one. Default: true
+    /// with Carter leak-off, false otherwise (docs/verification.md "Implicit wetting").
+    pub implicit_wetting: Option<bool>,
 }
 
 /// `solver.reuse_factorization`.

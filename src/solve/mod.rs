@@ -53,6 +53,8 @@ pub struct Settings {
     /// Krylov solves (GCR) on a reused factorization (`solver.reuse_factorization`).
     pub reuse: ReuseFactorization,
     pub reuse_max_krylov: usize,
+    /// Wet the elements a step damages within that step (`solver.implicit_wetting`).
+    pub implicit_wetting: bool,
 }
 
 /// Relative residual the Krylov solve must reach on the scaled system with a reused factorization. Newton's
@@ -88,6 +90,9 @@ impl Settings {
             freeze_cover_on_reversal: s.front_freeze_on_reversal.unwrap_or(false),
             reuse: s.reuse_factorization.unwrap_or_default(),
             reuse_max_krylov: s.reuse_max_krylov.unwrap_or(20),
+            implicit_wetting: s
+                .implicit_wetting
+                .unwrap_or(m.case.leakoff.model == crate::case::LeakoffModel::Carter),
         }
     }
 }
@@ -147,6 +152,10 @@ pub struct Counters {
     pub interfaces_inserted: usize,
     #[serde(default)]
     pub insertion_repeats: usize,
+    /// Repeated solves of accepted and rejected step attempts with the elements they damaged
+    /// wetted (`solver.implicit_wetting`).
+    #[serde(default)]
+    pub wetting_passes: usize,
     /// Branch switches of the interface points ([`BranchStats`]) over the Newton iterations of
     /// the accepted steps, the reversals among them (a point back on a branch it left in the
     /// same solve), and the reversals of the rejected attempts; the most switches of one point
@@ -181,6 +190,9 @@ pub struct StepReport {
     pub t: f64,
     pub dt: f64,
     pub iterations: usize,
+    /// The most iterations of one Newton solve of the attempt (the step is solved more than once
+    /// with on-demand insertion or implicit wetting): what the step control calls easy.
+    pub solve_iterations: usize,
     pub cuts: usize,
     pub res_u: f64,
     pub res_p: f64,
@@ -221,6 +233,8 @@ pub struct NewtonFailure {
 
 struct NewtonResult {
     iterations: usize,
+    /// The most iterations of one solve when several are merged.
+    max_iterations: usize,
     history: Vec<[f64; 3]>,
     res_u: f64,
     res_p: f64,
@@ -853,6 +867,7 @@ impl Simulation {
                 }
                 return Ok(NewtonResult {
                     iterations: it,
+                    max_iterations: it,
                     history,
                     res_u: ru,
                     res_p: rp,
@@ -1213,20 +1228,33 @@ impl Simulation {
             let (it, br) = (r.iterations, r.branches);
             r = self.newton_counted(&mut x, t, dt)?;
             r.iterations += it;
+            // the step control counts an insertion repeat's iterations with the first solve's
+            r.max_iterations = r.iterations;
             r.branches = r.branches.merged(br);
             dmg = self.trial_damage(&x, dt);
         }
-        let newly_wet = (0..self.hist.wet.len())
+        let wet0 = self.hist.wet.clone();
+        let saved = self.settings.implicit_wetting.then(|| self.wetting_state());
+        if let Some(s) = &saved {
+            if let Err(f) = self.wet_within_step(&mut x, &mut r, &mut dmg, t, dt) {
+                self.restore_wetting(s.clone());
+                return Err(f);
+            }
+        }
+        let newly_wet = (0..wet0.len())
             .filter(|&e| {
                 // fresh damage only: an element damaged before this step but dry (a pre-broken
                 // path of fracture.broken_paths, damage away from the fluid) is not an advance
                 // of the process-zone tip
-                !self.hist.wet[e]
-                    && dmg[e].iter().any(|&d| d > 0.0)
+                !wet0[e]
+                    && (dmg[e].iter().any(|&d| d > 0.0) || self.hist.wet[e])
                     && self.hist.damage[e].iter().all(|&d| d == 0.0)
             })
             .count();
         if newly_wet as f64 > self.settings.max_tip_advance && dt > self.settings.dt_min * 1.0001 {
+            if let Some(s) = saved {
+                self.restore_wetting(s);
+            }
             self.counters.branch_reversals_rejected += r.branches.reversals;
             return Err(NewtonFailure {
                 kind: FailureKind::TipAdvance,
@@ -1263,6 +1291,7 @@ impl Simulation {
             t,
             dt,
             iterations: r.iterations,
+            solve_iterations: r.max_iterations,
             cuts: 0,
             res_u: r.res_u,
             res_p: r.res_p,
@@ -1299,6 +1328,142 @@ impl Simulation {
             }
         }
         x
+    }
+
+    /// Wetting: the hydraulic elements `dmg` damages for the first time join the wetted set;
+    /// their new pressure nodes get a Carter t0 interpolated between the front positions at both
+    /// ends of the step (`self.front` is the front at its start). The front is the farthest
+    /// wetted pressure node; with implicit wetting and Carter leak-off it is the farthest damaged
+    /// point instead, and a node's clock starts only once the damage has reached it (an end point
+    /// of a wet element at the node is damaged): the far node of an element the process zone has
+    /// just entered is not yet wet, and starting its clock when the damage enters the element
+    /// overstates the wetted history by up to one element, which shortened the K̃ length by
+    /// h/ℓ (docs/verification.md "Implicit wetting"). Returns whether the wetted elements or
+    /// nodes grew and the new front position.
+    fn wet_damaged(&mut self, dmg: &[[f64; 3]], dt: f64) -> (bool, f64) {
+        let mut grew = false;
+        for e in 0..self.hist.wet.len() {
+            if !self.hist.wet[e] && dmg[e].iter().any(|&d| d > 0.0) && self.model.hydraulic[e] {
+                self.hist.wet[e] = true;
+                grew = true;
+            }
+        }
+        let by_arrival = self.settings.implicit_wetting && self.model.leakoff.is_some();
+        let (pw, front_new) = if by_arrival {
+            let geo = &self.model.geo;
+            let dist = &self.model.dist_inj;
+            let mut reached = vec![false; self.model.dofs.n_pnodes];
+            let mut front = self.front;
+            for (e, g) in geo.elems.iter().enumerate() {
+                if !self.hist.wet[e] {
+                    continue;
+                }
+                for q in 0..g.npt {
+                    if dmg[e][q] <= 0.0 {
+                        continue;
+                    }
+                    if q < 2 {
+                        reached[g.pnodes[q]] = true;
+                    }
+                    let d: f64 = (0..2).map(|i| g.np1[q][i] * dist[g.pnodes[i]]).sum();
+                    if d.is_finite() {
+                        front = front.max(d);
+                    }
+                }
+            }
+            (reached, front)
+        } else {
+            (
+                self.pnode_wet(&self.hist.wet),
+                self.front_position(&self.hist.wet),
+            )
+        };
+        for i in 0..pw.len() {
+            if pw[i] && !self.hist.t_wet[i].is_finite() {
+                grew = true;
+                let d = self.model.dist_inj[i];
+                let f = if front_new > self.front && d.is_finite() {
+                    ((d - self.front) / (front_new - self.front)).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                self.hist.t_wet[i] = self.t + f * dt;
+                self.hist.t_leak[i] = self.hist.t_wet[i];
+            }
+        }
+        (grew, front_new)
+    }
+
+    /// What [`Simulation::wet_within_step`] changes, to restore when the step attempt fails.
+    fn wetting_state(&self) -> WettingState {
+        (
+            self.hist.clone(),
+            self.x.clone(),
+            self.x_prev.clone(),
+            self.active.clone(),
+            self.pnode_active.clone(),
+        )
+    }
+
+    fn restore_wetting(&mut self, s: WettingState) {
+        (
+            self.hist,
+            self.x,
+            self.x_prev,
+            self.active,
+            self.pnode_active,
+        ) = s;
+    }
+
+    /// Implicit wetting (`solver.implicit_wetting`): solves the step again while the converged
+    /// state damages elements that were dry when it was solved, with them wet (their leak-off
+    /// from their wetting time on is then taken in this step), at most [`MAX_WETTING_PASSES`]
+    /// times; the elements a last pass damages are wetted at the commit, as without it. A
+    /// pressure node that joins the active set starts from the mean of its active neighbours.
+    /// On failure the caller restores [`Simulation::wetting_state`].
+    fn wet_within_step(
+        &mut self,
+        x: &mut [f64],
+        r: &mut NewtonResult,
+        dmg: &mut Vec<[f64; 3]>,
+        t: f64,
+        dt: f64,
+    ) -> Result<(), NewtonFailure> {
+        if self.model.dofs.n_pnodes == 0 {
+            return Ok(());
+        }
+        let mut passes = 0;
+        while passes < MAX_WETTING_PASSES && self.wet_damaged(dmg, dt).0 {
+            passes += 1;
+            self.counters.wetting_passes += 1;
+            let pa0 = self.pnode_active.clone();
+            self.update_active();
+            let m = &self.model;
+            let mut sum = vec![(0.0, 0usize); m.dofs.n_pnodes];
+            for (e, g) in m.geo.elems.iter().enumerate() {
+                let [a, b] = g.pnodes;
+                for (i, j) in [(a, b), (b, a)] {
+                    if self.active[e] && self.pnode_active[i] && !pa0[i] && pa0[j] {
+                        sum[i].0 += x[m.dofs.pf_var(j)];
+                        sum[i].1 += 1;
+                    }
+                }
+            }
+            for (i, &(s, n)) in sum.iter().enumerate() {
+                if n > 0 {
+                    x[m.dofs.pf_var(i)] = s / n as f64;
+                }
+            }
+            let r2 = self.newton_counted(x, t, dt)?;
+            r.iterations += r2.iterations;
+            r.max_iterations = r.max_iterations.max(r2.iterations);
+            r.branches = r2.branches.merged(r.branches);
+            (r.res_u, r.res_p, r.res_m) = (r2.res_u, r2.res_p, r2.res_m);
+            r.factor_s += r2.factor_s;
+            r.history.extend(r2.history);
+            *dmg = self.trial_damage(x, dt);
+        }
+        Ok(())
     }
 
     fn commit(&mut self, x: Vec<f64>, dmg: Vec<[f64; 3]>, dt: f64) {
@@ -1364,31 +1529,8 @@ impl Simulation {
                 };
             }
         }
-        // Wetting: elements damaged for the first time; their new pressure nodes get a Carter
-        // t0 interpolated between the damage-front positions at both ends of the step.
         if self.model.dofs.n_pnodes > 0 {
-            let mut wet = self.hist.wet.clone();
-            for e in 0..wet.len() {
-                if !wet[e] && dmg[e].iter().any(|&d| d > 0.0) && self.model.hydraulic[e] {
-                    wet[e] = true;
-                }
-            }
-            let front_new = self.front_position(&wet);
-            let pw = self.pnode_wet(&wet);
-            for i in 0..pw.len() {
-                if pw[i] && !self.hist.t_wet[i].is_finite() {
-                    let d = self.model.dist_inj[i];
-                    let f = if front_new > self.front && d.is_finite() {
-                        ((d - self.front) / (front_new - self.front)).clamp(0.0, 1.0)
-                    } else {
-                        1.0
-                    };
-                    self.hist.t_wet[i] = self.t + f * dt;
-                    self.hist.t_leak[i] = self.hist.t_wet[i];
-                }
-            }
-            self.hist.wet = wet;
-            self.front = front_new;
+            self.front = self.wet_damaged(&dmg, dt).1;
         }
         self.x_prev = std::mem::replace(&mut self.x, x);
         self.t = t_new;
@@ -1455,15 +1597,23 @@ impl Simulation {
             let report = loop {
                 let remaining = t_target - self.t;
                 let mut dt = self.dt.min(self.settings.dt_max).min(remaining);
-                // avoid a sliver step before the target
                 if remaining - dt < 1e-3 * dt {
+                    // avoid a sliver step before the target
                     dt = remaining;
+                } else if remaining < 2.0 * dt {
+                    // one full step would leave a remainder shorter than itself: take two
+                    // halves instead, so that landing on an output time never shortens a step
+                    // by more than 2x. (With lagged wetting, a step 10x shorter than the one
+                    // before it pays the Carter leak-off owed by the nodes the previous step
+                    // wetted with a tenth of its injection: the K~ opening dipped by 2.6 % at
+                    // an output time; docs/verification.md.)
+                    dt = 0.5 * remaining;
                 }
                 match self.try_step_with(dt, predictor && self.counters.steps > 0) {
                     Ok(mut rep) => {
                         rep.cuts = cuts;
                         // grow after easy steps, unless this step was shortened to hit a target
-                        let easy = rep.iterations <= self.settings.easy_iterations
+                        let easy = rep.solve_iterations <= self.settings.easy_iterations
                             && (rep.newly_wet as f64) <= 0.5 * self.settings.max_tip_advance;
                         if cuts == 0 && easy && dt >= self.dt * 0.999 {
                             self.dt = (self.dt * self.settings.growth).min(self.settings.dt_max);
@@ -1538,6 +1688,12 @@ impl Simulation {
 /// Repetitions of one step for edges found past onset after it converged (each inserts more;
 /// the set only grows, so this bounds a step's cost, not its correctness).
 const MAX_INSERTION_REPEATS: usize = 4;
+
+/// The wetting, state and active sets [`Simulation::wet_within_step`] changes.
+type WettingState = (History, Vec<f64>, Vec<f64>, Vec<bool>, Vec<bool>);
+
+/// Repeated solves of one step attempt for implicit wetting (`solver.implicit_wetting`).
+const MAX_WETTING_PASSES: usize = 3;
 
 /// Default Newton iterations after which the wet part of the interface stops following the
 /// iterate (`solver.front_freeze_iterations`).
