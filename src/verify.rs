@@ -69,6 +69,16 @@ pub fn reference(solution: &str, p: &KgdParams, c_prime: f64, t: f64) -> Result<
     }
 }
 
+/// Which computed length a solution's half-length is compared with: the LEFM-equivalent length
+/// 4V/(π w0) for the K vertex, where the injected volume fixes V and elasticity sets the length
+/// (uniform pressure, elliptic opening); the cohesive tip (the farthest damaged point) otherwise.
+/// In the M vertex the process zone is a small fraction of the length; in the K̃ vertex the
+/// length is set by the leak-off balance over the wetted length, and with zero lag the wetted
+/// length is the damaged one, process zone included (docs/verification.md).
+pub fn compares_equivalent_length(solution: &str) -> bool {
+    solution == "kgd_toughness"
+}
+
 /// Compares the snapshots of a run with the case's reference at its verification times.
 pub fn compare(case: &Case, snaps: &[Snapshot]) -> Result<Vec<VerifyRow>, String> {
     let v = case
@@ -82,10 +92,7 @@ pub fn compare(case: &Case, snaps: &[Snapshot]) -> Result<Vec<VerifyRow>, String
             .iter()
             .find(|s| (s.time_s - t).abs() <= 1e-9 * t.max(1.0))
             .ok_or(format!("no snapshot at t = {t}"))?;
-        // length: the LEFM-equivalent length in the toughness regime (uniform pressure, elliptic
-        // opening); the cohesive tip in the viscosity regime, whose process zone is a small
-        // fraction of the length (see crate::metrics)
-        let len = if v.solution == "kgd_toughness" || v.solution == "kgd_leakoff_toughness" {
+        let len = if compares_equivalent_length(&v.solution) {
             s.metrics.equivalent_length_m
         } else {
             s.metrics.tip_length_m
@@ -266,7 +273,7 @@ pub fn verify_command(
             if case
                 .verify
                 .as_ref()
-                .is_some_and(|v| v.solution.contains("toughness"))
+                .is_some_and(|v| compares_equivalent_length(&v.solution))
             {
                 "LEFM-equivalent half-length 4V/(pi w0) (history column equivalent_length_m)"
             } else {

@@ -5,6 +5,7 @@
 
 mod common;
 use common::{monofrac, root, tmp};
+use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -29,6 +30,83 @@ fn run_toughness(out: &Path, sets: &[&str]) -> Output {
 
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// The K~ vertex (leak-off dominated, toughness dominated) at the shipped resolution, t = 40 s
+/// (l = 10 m, the first of the case's verification times). Targets of issue #3 (1 % in length
+/// and inlet opening, 3 % in pressure); `monofrac verify kgd-leakoff` runs to 100 s. The margin
+/// is set by the process zone: at l_pz/l = 3 % (40 s) the opening is 0.4-0.9 % low from step to
+/// step, the cohesive crack's share of LEFM error (at 20 s, l_pz/l = 4 %, it is 1.2 % low).
+#[test]
+fn kgd_leakoff_verifies_at_the_shipped_resolution() {
+    let out = tmp("kgd-leakoff");
+    let o = monofrac(&[
+        "verify",
+        "kgd-leakoff",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "time.end=40.0",
+        "--set",
+        "time.output_times=[20.0, 40.0]",
+        "--set",
+        "verify.times=[40.0]",
+    ]);
+    assert!(
+        o.status.success(),
+        "verify failed: {}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        stderr(&o)
+    );
+    let rows: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("kgd_leakoff/verification.json")).unwrap(),
+    )
+    .unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 1);
+    for r in rows {
+        let e = r["rel_error"].as_array().unwrap();
+        assert!(
+            e[0].as_f64().unwrap() <= 0.01
+                && e[1].as_f64().unwrap() <= 0.01
+                && e[2].as_f64().unwrap() <= 0.03,
+            "{r}"
+        );
+    }
+    // every accepted step from 20 s on: the opening within 2 % of the K~ one. The step-to-step
+    // scatter of a front that advances element by element is 0.4-1.2 % (process zone); without
+    // implicit wetting the step after a burst of the front paid the previous step's leak-off
+    // and the opening fell 30 % (7.8 % at 40 s)
+    let (e1, k1) = (
+        40e9 / (1.0 - 0.25f64.powi(2)),
+        4.0 * (2.0 / PI).sqrt() * 0.1e6,
+    );
+    let mut rd = csv::Reader::from_path(out.join("kgd_leakoff/history.csv")).unwrap();
+    let head = rd.headers().unwrap().clone();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (it, iw) = (col("time_s"), col("inlet_aperture_m"));
+    let mut checked = 0;
+    for r in rd.records().map(|r| r.unwrap()) {
+        let t: f64 = r[it].parse().unwrap();
+        if t < 20.0 {
+            continue;
+        }
+        let l = 3e-3 * t.sqrt() / (PI * 6e-4);
+        let w_ref = k1 * l.sqrt() / (2f64.sqrt() * e1);
+        let w: f64 = r[iw].parse().unwrap();
+        assert!(
+            (w / w_ref - 1.0).abs() <= 0.02,
+            "t = {t}: w0 {w} against {w_ref}"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 10, "{checked} steps from 20 s on");
+    let s = summary(&out.join("kgd_leakoff"));
+    assert!(
+        s["mass_balance_error"].as_f64().unwrap().abs() <= 1e-8,
+        "{}",
+        s["mass_balance_error"]
+    );
 }
 
 /// The K vertex at the shipped resolution, t = 1 and 2 s. Targets of issue #2 (1 % in length
