@@ -32,39 +32,28 @@ fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
 
-/// The K~ vertex (leak-off dominated, toughness dominated) at the shipped resolution, t = 40 s
-/// (l = 10 m, the first of the case's verification times). Targets of issue #3 (1 % in length
-/// and inlet opening, 3 % in pressure); `monofrac verify kgd-leakoff` runs to 100 s. The margin
-/// is set by the process zone: at l_pz/l = 3 % (40 s) the opening is 0.4-0.9 % low from step to
-/// step, the cohesive crack's share of LEFM error (at 20 s, l_pz/l = 4 %, it is 1.2 % low).
-#[test]
-fn kgd_leakoff_verifies_at_the_shipped_resolution() {
-    let out = tmp("kgd-leakoff");
-    let o = monofrac(&[
-        "verify",
-        "kgd-leakoff",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "time.end=40.0",
-        "--set",
-        "time.output_times=[20.0, 40.0]",
-        "--set",
-        "verify.times=[40.0]",
-    ]);
+/// `monofrac verify WHICH --out OUT --set SETS...` succeeds and each of its `rows` rows in
+/// `OUT/DIR/verification.json` meets the KGD targets of issues #2 and #3: 1 % in length and
+/// inlet opening, 3 % in net pressure.
+fn assert_verify_meets_targets(which: &str, dir: &str, out: &Path, sets: &[&str], rows: usize) {
+    let mut args = vec!["verify", which, "--out", out.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let o = monofrac(&args);
     assert!(
         o.status.success(),
         "verify failed: {}\n{}",
         String::from_utf8_lossy(&o.stdout),
         stderr(&o)
     );
-    let rows: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("kgd_leakoff/verification.json")).unwrap(),
+    let v: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join(dir).join("verification.json")).unwrap(),
     )
     .unwrap();
-    let rows = rows.as_array().unwrap();
-    assert_eq!(rows.len(), 1);
-    for r in rows {
+    let v = v.as_array().unwrap();
+    assert_eq!(v.len(), rows);
+    for r in v {
         let e = r["rel_error"].as_array().unwrap();
         assert!(
             e[0].as_f64().unwrap() <= 0.01
@@ -73,6 +62,22 @@ fn kgd_leakoff_verifies_at_the_shipped_resolution() {
             "{r}"
         );
     }
+}
+
+/// The K~ vertex (leak-off dominated, toughness dominated) at the shipped resolution, t = 40 s
+/// (l = 10 m, the first of the case's verification times). Targets of issue #3 (1 % in length
+/// and inlet opening, 3 % in pressure); `monofrac verify kgd-leakoff` runs to 100 s. The margin
+/// is set by the process zone: at l_pz/l = 3 % (40 s) the opening is 0.4-0.9 % low from step to
+/// step, the cohesive crack's share of LEFM error (at 20 s, l_pz/l = 4 %, it is 1.2 % low).
+#[test]
+fn kgd_leakoff_verifies_at_the_shipped_resolution() {
+    let out = tmp("kgd-leakoff");
+    let sets = [
+        "time.end=40.0",
+        "time.output_times=[20.0, 40.0]",
+        "verify.times=[40.0]",
+    ];
+    assert_verify_meets_targets("kgd-leakoff", "kgd_leakoff", &out, &sets, 1);
     // every accepted step from 20 s on: the opening within 2 % of the K~ one. The step-to-step
     // scatter of a front that advances element by element is 0.4-1.2 % (process zone); without
     // implicit wetting the step after a burst of the front paid the previous step's leak-off
@@ -114,39 +119,12 @@ fn kgd_leakoff_verifies_at_the_shipped_resolution() {
 #[test]
 fn kgd_toughness_verifies_at_the_shipped_resolution() {
     let out = tmp("kgd");
-    let o = monofrac(&[
-        "verify",
-        "kgd-toughness",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
+    let sets = [
         "time.end=2.0",
-        "--set",
         "time.output_times=[1.0, 2.0]",
-        "--set",
         "verify.times=[1.0, 2.0]",
-    ]);
-    assert!(
-        o.status.success(),
-        "verify failed: {}\n{}",
-        String::from_utf8_lossy(&o.stdout),
-        stderr(&o)
-    );
-    let rows: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("kgd_toughness/verification.json")).unwrap(),
-    )
-    .unwrap();
-    let rows = rows.as_array().unwrap();
-    assert_eq!(rows.len(), 2);
-    for r in rows {
-        let e = r["rel_error"].as_array().unwrap();
-        assert!(
-            e[0].as_f64().unwrap() <= 0.01
-                && e[1].as_f64().unwrap() <= 0.01
-                && e[2].as_f64().unwrap() <= 0.03,
-            "{r}"
-        );
-    }
+    ];
+    assert_verify_meets_targets("kgd-toughness", "kgd_toughness", &out, &sets, 2);
     // the run's outputs are there and readable
     for f in [
         "history.csv",
