@@ -1454,7 +1454,17 @@ impl Simulation {
                     x[m.dofs.pf_var(i)] = s / n as f64;
                 }
             }
-            let r2 = self.newton_counted(x, t, dt)?;
+            let r2 = self.newton_counted(x, t, dt);
+            if self.debug {
+                eprintln!(
+                    "      wetting pass {passes} at t = {t:.6e} s (dt {dt:.3e}): {}",
+                    match &r2 {
+                        Ok(r2) => format!("{} iterations", r2.iterations),
+                        Err(f) => format!("failed: {}", f.reason),
+                    }
+                );
+            }
+            let r2 = r2?;
             r.iterations += r2.iterations;
             r.max_iterations = r.max_iterations.max(r2.iterations);
             r.branches = r2.branches.merged(r.branches);
