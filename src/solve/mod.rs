@@ -604,32 +604,47 @@ impl Simulation {
             .collect();
         let pa = self.pnode_wet(&active);
         if self.pnode_active.len() == np {
-            let mut sum = vec![(0.0, 0usize); np];
-            for (e, g) in m.geo.elems.iter().enumerate() {
-                if !active[e] {
-                    continue;
-                }
-                let [a, b] = g.pnodes;
-                for (i, j) in [(a, b), (b, a)] {
-                    if pa[i] && !self.pnode_active[i] && self.pnode_active[j] {
-                        let v = self.x[m.dofs.pf_var(j)];
-                        sum[i].0 += v;
-                        sum[i].1 += 1;
-                    }
-                }
-            }
-            for (i, &(s, n)) in sum.iter().enumerate() {
-                if n > 0 {
-                    let v = m.dofs.pf_var(i);
-                    self.x[v] = s / n as f64;
-                    if let Some(p) = self.x_prev.get_mut(v) {
-                        *p = self.x[v];
-                    }
+            for (v, p) in self.joined_pressures(&self.x, &active, &self.pnode_active, &pa) {
+                self.x[v] = p;
+                if let Some(q) = self.x_prev.get_mut(v) {
+                    *q = p;
                 }
             }
         }
         self.active = active;
         self.pnode_active = pa;
+    }
+
+    /// The pressure each node joining the active pressure set (`now` but not `was`) takes in
+    /// state `x`: the mean over the active elements joining it to a node that was active
+    /// (fluid enters a newly reached interface at the pressure of the network). Returns
+    /// (variable, pressure) pairs.
+    fn joined_pressures(
+        &self,
+        x: &[f64],
+        active: &[bool],
+        was: &[bool],
+        now: &[bool],
+    ) -> Vec<(usize, f64)> {
+        let m = &self.model;
+        let mut sum = vec![(0.0, 0usize); m.dofs.n_pnodes];
+        for (e, g) in m.geo.elems.iter().enumerate() {
+            if !active[e] {
+                continue;
+            }
+            let [a, b] = g.pnodes;
+            for (i, j) in [(a, b), (b, a)] {
+                if now[i] && !was[i] && was[j] {
+                    sum[i].0 += x[m.dofs.pf_var(j)];
+                    sum[i].1 += 1;
+                }
+            }
+        }
+        sum.iter()
+            .enumerate()
+            .filter(|(_, &(_, n))| n > 0)
+            .map(|(i, &(s, n))| (m.dofs.pf_var(i), s / n as f64))
+            .collect()
     }
 
     fn pnode_wet(&self, wet: &[bool]) -> Vec<bool> {
@@ -1438,21 +1453,8 @@ impl Simulation {
             self.counters.wetting_passes += 1;
             let pa0 = self.pnode_active.clone();
             self.update_active();
-            let m = &self.model;
-            let mut sum = vec![(0.0, 0usize); m.dofs.n_pnodes];
-            for (e, g) in m.geo.elems.iter().enumerate() {
-                let [a, b] = g.pnodes;
-                for (i, j) in [(a, b), (b, a)] {
-                    if self.active[e] && self.pnode_active[i] && !pa0[i] && pa0[j] {
-                        sum[i].0 += x[m.dofs.pf_var(j)];
-                        sum[i].1 += 1;
-                    }
-                }
-            }
-            for (i, &(s, n)) in sum.iter().enumerate() {
-                if n > 0 {
-                    x[m.dofs.pf_var(i)] = s / n as f64;
-                }
+            for (v, p) in self.joined_pressures(x, &self.active, &pa0, &self.pnode_active) {
+                x[v] = p;
             }
             let r2 = self.newton_counted(x, t, dt);
             if self.debug {
