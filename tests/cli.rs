@@ -569,7 +569,12 @@ fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
     let reached = s["time_reached_s"].as_f64().unwrap();
     assert!(reached > 0.0 && reached < s["time_end_s"].as_f64().unwrap());
     let (_, cols) = monofrac::output::history::read_history(&d.join("history.csv")).unwrap();
-    assert_eq!(*cols[0].last().unwrap(), reached);
+    // the last history row is the state reached (history.csv prints 11 significant digits)
+    let last = *cols[0].last().unwrap();
+    assert!(
+        (last - reached).abs() <= 1e-10 * reached,
+        "history ends at {last}, summary at {reached}"
+    );
     let pvd = std::fs::read_to_string(d.join("fields.pvd")).unwrap();
     assert!(pvd.trim_end().ends_with("</VTKFile>"), "{pvd}");
     // the checkpoint of the interrupted state (none was due every 1000 steps) continues it
