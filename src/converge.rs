@@ -2,7 +2,8 @@
 //!
 //! `--in both` (default): level `k` sets `mesh.refine = start + k` (every triangle split in four
 //! k times: h halves) and divides `time.dt_initial` and `time.dt_max` by 2^k and the step growth
-//! excess `time.growth − 1` by 2^k (the tip-advance limit, in elements, halves the physical step
+//! excess `time.growth − 1` by 2^k, and `time.error_tolerance` by 4^k (the error-controlled
+//! step goes as its square root; the tip-advance limit, in elements, halves the physical step
 //! with the mesh by itself). `--in space` refines the mesh only, `--in time` the steps only.
 //! Each rung reports dofs, steps, Newton iterations, wall time and the largest error of the
 //! case's three metrics over the verification times — (ℓ, w0, p0) for KGD, the norms of
@@ -99,6 +100,10 @@ pub fn ladder(
         case.time.dt_max = Some(base.time.dt_max.unwrap_or(span / 20.0) * f);
         if let Some(g) = base.time.growth {
             case.time.growth = Some(1.0 + (g - 1.0) * f);
+        }
+        // the error-controlled step is dt ∝ √tol (backward Euler): tol · f² scales it by f
+        if let Some(tol) = base.time.error_tolerance {
+            case.time.error_tolerance = Some(tol * f * f);
         }
         case.validate()
             .map_err(|e| (2, format!("{}: {e}", case_path.display())))?;

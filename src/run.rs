@@ -209,6 +209,9 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         residual_u: rep.map_or(0.0, |r| r.res_u),
         residual_pf: rep.map_or(0.0, |r| r.res_p),
         factor_s: rep.map_or(0.0, |r| r.factor_s),
+        time_error: rep
+            .and_then(|r| r.time_error)
+            .map_or(0.0, |e| e[0].max(e[2])),
         cluster_lengths: cluster_lengths(&sim.model, met),
         extra: extra_values(sim, rep, met),
     }

@@ -91,8 +91,11 @@ fn summary(dir: &Path) -> serde_json::Value {
 }
 
 /// Columns that are round-off or wall time, not the solution: the final Newton residuals (below
-/// the 1e-8 tolerance, their digits are noise), the mass-balance error (~1e-16) and timings.
-const NOISE: [&str; 4] = [
+/// the 1e-8 tolerance, their digits are noise), the mass-balance error (~1e-16), timings, and
+/// the time-error estimate (a difference of nearly equal states: the solvers' 1e-8 agreement
+/// divided by a 1e-3 relative error leaves ~1e-5 of its digits).
+const NOISE: [&str; 5] = [
+    "time_error",
     "residual_u",
     "residual_pf",
     "mass_balance_error",

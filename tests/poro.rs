@@ -463,3 +463,96 @@ fn coupled_leakoff_of_an_unresolved_layer_hardly_depends_on_the_mesh() {
         "on 15 cm the layer law leaks {coarse:.4}, the constant law {constant:.4}; resolved {fine:.4}"
     );
 }
+
+/// RMS over the matrix-pressure unknowns of `a − b`, over the RMS of `x − x0` (the norm of
+/// `Simulation::time_error`).
+fn pm_relative(sim: &Simulation, a: &[f64], b: &[f64], x: &[f64]) -> f64 {
+    let d = &sim.model.dofs;
+    let (mut e, mut s) = (0.0, 0.0);
+    for m in 0..d.n_mnodes {
+        let v = d.pm_var(m);
+        if d.var_dof[v] == usize::MAX {
+            continue;
+        }
+        e += (a[v] - b[v]).powi(2);
+        s += (x[v] - sim.model.x0[v]).powi(2);
+    }
+    (e / s).sqrt()
+}
+
+/// The time-error estimate (predictor distance × dt/(dt + dt_prev)) against the local error
+/// of one backward-Euler step on Terzaghi, measured from the same state against 32 steps of a
+/// 32nd of its size. Tolerance 25 %: the estimate takes x'' from the previous step and the
+/// actual error from this one (dt/t = 0.05 here, so x'' ∝ t^(-3/2) changes by ~8 % between
+/// them), and the 32 small steps keep 1/32 of the big step's error.
+#[test]
+fn time_error_estimate_matches_the_local_error_of_one_step() {
+    let case = load("cases/terzaghi.toml", &[]);
+    let mut sim = Simulation::new(Model::new(case).expect("model"));
+    sim.try_step(0.13).expect("undrained first step");
+    let dt = 2.5;
+    for _ in 0..20 {
+        sim.try_step(dt).expect("step");
+    }
+    let start = sim.state();
+    let rep = sim.try_step(dt).expect("big step");
+    let estimate = rep.time_error.expect("estimate after two steps")[2];
+    let big = sim.x.clone();
+    sim.restore(start).expect("restore");
+    for _ in 0..32 {
+        sim.try_step(dt / 32.0).expect("small step");
+    }
+    let actual = pm_relative(&sim, &big, &sim.x, &sim.x);
+    println!(
+        "t = {:.2} s: estimate {estimate:.4e}, actual {actual:.4e}",
+        sim.t
+    );
+    assert!(
+        (0.75..=1.33).contains(&(estimate / actual)),
+        "estimate {estimate:.4e} against the local error {actual:.4e}"
+    );
+}
+
+/// `time.error_tolerance` sets the step: on Terzaghi with the growth and the largest step
+/// left free (growth 2, dt_max = the whole run) the steps the control limits keep their
+/// estimate below twice the tolerance, and tightening the tolerance 10× multiplies the steps
+/// by √10 ≈ 3.2 (backward Euler: local error ∝ dt², so dt ∝ tol^½); accepted 2.5–4.
+#[test]
+fn the_time_error_tolerance_sets_the_step() {
+    let mut steps = Vec::new();
+    for tol in [1e-3, 1e-4] {
+        let case = load(
+            "cases/terzaghi.toml",
+            &[
+                "time.growth=2",
+                "time.dt_max=13000",
+                &format!("time.error_tolerance={tol}"),
+            ],
+        );
+        let mut sim = Simulation::new(Model::new(case).expect("model"));
+        let mut worst: f64 = 0.0;
+        sim.advance_to(13000.0, &mut |s, rep| {
+            if s.counters.steps > 2 {
+                worst = worst.max(rep.time_error.map_or(0.0, |e| e[2]));
+            }
+        })
+        .expect("run completes");
+        println!(
+            "tol {tol:.0e}: {} steps, {} limited by the error, worst estimate {worst:.3e}",
+            sim.counters.steps, sim.counters.error_limited_steps
+        );
+        assert!(worst <= 2.0 * tol, "estimate {worst:.3e} at tol {tol:.0e}");
+        assert!(
+            sim.counters.error_limited_steps * 2 > sim.counters.steps,
+            "the tolerance limited only {} of {} steps",
+            sim.counters.error_limited_steps,
+            sim.counters.steps
+        );
+        steps.push(sim.counters.steps as f64);
+    }
+    let ratio = steps[1] / steps[0];
+    assert!(
+        (2.5..=4.0).contains(&ratio),
+        "steps ×{ratio:.2} for tol / 10"
+    );
+}

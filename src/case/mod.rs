@@ -533,11 +533,11 @@ pub struct Time {
     pub start: f64,
     /// End time (s).
     pub end: f64,
-    /// First step (s). Default: end / 1000.
+    /// First step (s). Default: (end − start) / 200.
     pub dt_initial: Option<f64>,
     /// Smallest step before the run stops (s). Default: dt_initial · 1e-6.
     pub dt_min: Option<f64>,
-    /// Largest step (s). Default: end / 20.
+    /// Largest step (s). Default: (end − start) / 20.
     pub dt_max: Option<f64>,
     /// Step growth factor after an easy step.
     pub growth: Option<f64>,
@@ -545,6 +545,11 @@ pub struct Time {
     pub easy_iterations: Option<usize>,
     /// Largest advance of the process-zone tip in one step, in interface elements.
     pub max_tip_advance_elements: Option<f64>,
+    /// Local time-error tolerance of a step (relative, dimensionless): the backward-Euler
+    /// truncation error estimated from the predictor, RMS over the displacement (and matrix
+    /// pressure) unknowns relative to their change since t = 0, kept below this by choosing the
+    /// next step. Off by default (steps limited by `dt_max`, growth and the tip advance only).
+    pub error_tolerance: Option<f64>,
     /// Times the run must hit exactly (field output and profiles are written there).
     #[serde(default)]
     pub output_times: Vec<f64>,
@@ -1062,6 +1067,9 @@ impl Case {
         }
         if let Some(v) = t.max_tip_advance_elements {
             c.pos("time.max_tip_advance_elements", v);
+        }
+        if let Some(v) = t.error_tolerance {
+            c.range("time.error_tolerance", v, 0.0, 1.0, false);
         }
         for &ot in &t.output_times {
             if !(ot > t.start && ot <= t.end * (1.0 + 1e-12)) {

@@ -33,13 +33,16 @@ pub struct Row {
     pub residual_u: f64,
     pub residual_pf: f64,
     pub factor_s: f64,
+    /// Estimated local time error of the step (`Simulation::time_error`, the larger of the u and
+    /// p_m estimates; 0 on the first step).
+    pub time_error: f64,
     /// Per-cluster lengths, in cluster order.
     pub cluster_lengths: Vec<f64>,
     /// Values of the extra columns (matrix-flow volumes, probes), in header order.
     pub extra: Vec<f64>,
 }
 
-pub const COLUMNS: [&str; 21] = [
+pub const COLUMNS: [&str; 22] = [
     "time_s",
     "dt_s",
     "newton_iters",
@@ -61,6 +64,7 @@ pub const COLUMNS: [&str; 21] = [
     "residual_u",
     "residual_pf",
     "factor_s",
+    "time_error",
 ];
 
 pub struct HistoryWriter {
@@ -172,6 +176,7 @@ impl HistoryWriter {
             f(r.residual_u),
             f(r.residual_pf),
             f(r.factor_s),
+            f(r.time_error),
         ];
         rec.extend(r.cluster_lengths.iter().map(|&v| f(v)));
         rec.extend(r.extra.iter().map(|&v| f(v)));

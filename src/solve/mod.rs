@@ -46,6 +46,8 @@ pub struct Settings {
     pub growth: f64,
     pub easy_iterations: usize,
     pub max_tip_advance: f64,
+    /// Local time-error tolerance (`time.error_tolerance`; [`Simulation::time_error`]).
+    pub error_tolerance: Option<f64>,
     /// Newton iterations after which the wet part of the interfaces stops following the iterate.
     pub freeze_cover_after: usize,
     /// Also freeze it when a front reverses (`solver.front_freeze_on_reversal`).
@@ -86,6 +88,7 @@ impl Settings {
             growth: t.growth.unwrap_or(1.5),
             easy_iterations: t.easy_iterations.unwrap_or(5),
             max_tip_advance: t.max_tip_advance_elements.unwrap_or(10.0),
+            error_tolerance: t.error_tolerance,
             freeze_cover_after: s.front_freeze_iterations.unwrap_or(FREEZE_COVER_AFTER),
             freeze_cover_on_reversal: s.front_freeze_on_reversal.unwrap_or(false),
             reuse: s.reuse_factorization.unwrap_or_default(),
@@ -138,6 +141,9 @@ pub struct Counters {
     pub cuts_no_descent: usize,
     #[serde(default)]
     pub cuts_other: usize,
+    /// Steps repeated because their time-error estimate exceeded 4× `time.error_tolerance`.
+    #[serde(default)]
+    pub cuts_time_error: usize,
     /// Newton iterations repeated with the consistent tangent because the secant direction
     /// was not a descent direction.
     #[serde(default)]
@@ -182,6 +188,10 @@ pub struct Counters {
     pub slide_switches: usize,
     #[serde(default)]
     pub slide_reversals: usize,
+    /// Accepted steps after which `time.error_tolerance` set a smaller next step than the
+    /// iteration count and the tip advance would have.
+    #[serde(default)]
+    pub error_limited_steps: usize,
 }
 
 /// What happened in one accepted step.
@@ -200,6 +210,8 @@ pub struct StepReport {
     pub res_m: f64,
     pub factor_s: f64,
     pub newly_wet: usize,
+    /// Estimated local time error of the step per field (u, p_f, p_m; [`Simulation::time_error`]).
+    pub time_error: Option<[f64; 3]>,
     /// Scaled residual norms (u, p_f, p_m) at every Newton iterate of the accepted attempt.
     pub residual_history: Vec<[f64; 3]>,
     /// Branch switches of the interface points over the accepted attempt's iterations.
@@ -217,6 +229,9 @@ pub enum FailureKind {
     NoDescent,
     /// A linear-solver failure or a non-finite residual.
     Other,
+    /// The estimated time error exceeded 4× `time.error_tolerance` (the step is repeated once
+    /// with the step the estimate asks for).
+    TimeError,
     /// A stop signal arrived ([`crate::interrupt`]): not retried, not cut.
     Interrupted,
 }
@@ -305,6 +320,11 @@ pub struct Simulation {
     /// (m²; negative = outflow).
     pub boundary_inflow: f64,
     step_boundary_inflow: f64,
+    /// Set by [`Simulation::advance_to`] for a step's first attempt: a step whose time-error
+    /// estimate exceeds 4× `time.error_tolerance` is rejected (before commit), and the
+    /// estimate kept here.
+    error_reject: bool,
+    rejected_error: f64,
     /// Position of the damage front (distance from the injection point) at `t`.
     pub front: f64,
     /// Interface elements whose fluid terms (flow, storage, pressure load) are assembled in the
@@ -399,6 +419,8 @@ impl Simulation {
             leaked_coupled: 0.0,
             boundary_inflow: 0.0,
             step_boundary_inflow: 0.0,
+            error_reject: false,
+            rejected_error: 0.0,
             front: 0.0,
             active: Vec::new(),
             pnode_active: Vec::new(),
@@ -1287,6 +1309,35 @@ impl Simulation {
         self.step_boundary_inflow = (self.assembler.fixed_sum(&self.model.dofs, Field::Pm)
             + self.model.matrix_inflow_rate)
             * dt;
+        let time_error = self.time_error(&x, dt);
+        if self.debug {
+            if let Some(e) = time_error {
+                eprintln!(
+                    "  time error t = {t:.6e} dt = {dt:.3e}: u {:.3e} p_f {:.3e} p_m {:.3e}",
+                    e[0], e[1], e[2]
+                );
+            }
+        }
+        if let (true, Some(tol), Some(e)) =
+            (self.error_reject, self.settings.error_tolerance, time_error)
+        {
+            let err = e[0].max(e[2]);
+            if err > 4.0 * tol && dt > self.settings.dt_min * 1.0001 {
+                if let Some(s) = saved {
+                    self.restore_wetting(s);
+                }
+                self.rejected_error = err;
+                return Err(NewtonFailure {
+                    kind: FailureKind::TimeError,
+                    reason: format!(
+                        "estimated time error {err:.2e} above 4 × time.error_tolerance = {tol:.1e}"
+                    ),
+                    res_u: r.res_u,
+                    res_p: r.res_p,
+                    res_m: r.res_m,
+                });
+            }
+        }
         self.commit(x, dmg, dt);
         self.counters.branch_switches += r.branches.switches;
         self.counters.branch_reversals += r.branches.reversals;
@@ -1313,6 +1364,7 @@ impl Simulation {
             res_m: r.res_m,
             factor_s: r.factor_s,
             newly_wet,
+            time_error,
             residual_history: r.history,
             branches: r.branches,
         })
@@ -1328,6 +1380,45 @@ impl Simulation {
         self.newton(x, t, dt).inspect_err(|_| {
             self.counters.branch_reversals_rejected += self.branch_tracker.stats().reversals;
         })
+    }
+
+    /// Local truncation error of the backward-Euler step to `x_new` (size `dt`), estimated from
+    /// its distance to the linear extrapolation of the last two committed states (the
+    /// predictor): for backward Euler, LTE ≈ dt/(dt + dt_prev) · (x_new − x_pred). Returned per
+    /// field (u, p_f, p_m) as the RMS of the estimate over the RMS of the change since t = 0
+    /// (p_f over the pressure nodes active at the start of the step: a node the step wets jumps
+    /// from its dry value). `None` before two committed states exist.
+    pub fn time_error(&self, x_new: &[f64], dt: f64) -> Option<[f64; 3]> {
+        if self.counters.steps == 0 || self.dt_prev <= 0.0 || x_new.len() != self.x.len() {
+            return None;
+        }
+        let d = &self.model.dofs;
+        let x0 = &self.model.x0;
+        let f = dt / self.dt_prev;
+        let c = dt / (dt + self.dt_prev);
+        let mut acc = [[0.0f64; 2]; 3];
+        let mut add = |k: usize, v: usize| {
+            if d.var_dof[v] == FIXED || v >= x0.len() || v >= self.x_prev.len() {
+                return;
+            }
+            let pred = self.x[v] + f * (self.x[v] - self.x_prev[v]);
+            let e = c * (x_new[v] - pred);
+            let s = x_new[v] - x0[v];
+            acc[k][0] += e * e;
+            acc[k][1] += s * s;
+        };
+        for v in 0..2 * d.n_nodes {
+            add(0, v);
+        }
+        for k in 0..d.n_pnodes {
+            if self.pnode_active.get(k).copied().unwrap_or(false) {
+                add(1, d.pf_var(k));
+            }
+        }
+        for m in 0..d.n_mnodes {
+            add(2, d.pm_var(m));
+        }
+        Some(acc.map(|[e, s]| if s > 0.0 { (e / s).sqrt() } else { 0.0 }))
     }
 
     /// First Newton guess of a step of `dt`: the committed state, or with `predictor` its linear
@@ -1606,7 +1697,9 @@ impl Simulation {
         while self.t < t_target * (1.0 - 1e-12) {
             let mut cuts = 0;
             let mut predictor = self.settings.predictor;
+            let mut error_retried = false;
             let report = loop {
+                self.error_reject = self.settings.error_tolerance.is_some() && !error_retried;
                 let remaining = t_target - self.t;
                 let mut dt = self.dt.min(self.settings.dt_max).min(remaining);
                 if remaining - dt < 1e-3 * dt {
@@ -1621,7 +1714,9 @@ impl Simulation {
                     // an output time; docs/verification.md.)
                     dt = 0.5 * remaining;
                 }
-                match self.try_step_with(dt, predictor && self.counters.steps > 0) {
+                let attempt = self.try_step_with(dt, predictor && self.counters.steps > 0);
+                self.error_reject = false;
+                match attempt {
                     Ok(mut rep) => {
                         rep.cuts = cuts;
                         // grow after easy steps, unless this step was shortened to hit a target
@@ -1635,6 +1730,23 @@ impl Simulation {
                         {
                             self.dt *= 0.8;
                         }
+                        if let (Some(tol), Some(e)) =
+                            (self.settings.error_tolerance, rep.time_error)
+                        {
+                            // backward Euler: the local error grows as dt², so the step that
+                            // meets the tolerance is dt·√(tol/err) (with a safety factor 0.9).
+                            // A step above 4× the tolerance was repeated once (TimeError);
+                            // not more: where the front crosses a node the estimate carries
+                            // the jump, which shrinks only as dt, not dt²
+                            let err = e[0].max(e[2]);
+                            if err > 0.0 {
+                                let f = (0.9 * (tol / err).sqrt()).clamp(0.2, self.settings.growth);
+                                if dt * f < self.dt {
+                                    self.dt = (dt * f).max(self.settings.dt_min);
+                                    self.counters.error_limited_steps += 1;
+                                }
+                            }
+                        }
                         break rep;
                     }
                     Err(f) if f.kind == FailureKind::Interrupted => {
@@ -1647,7 +1759,8 @@ impl Simulation {
                     Err(f)
                         if predictor
                             && self.counters.steps > 0
-                            && f.kind != FailureKind::TipAdvance =>
+                            && f.kind != FailureKind::TipAdvance
+                            && f.kind != FailureKind::TimeError =>
                     {
                         // The extrapolated guess can land across a kink (a contact or a
                         // friction return map) Newton does not come back from; retry the same
@@ -1664,6 +1777,7 @@ impl Simulation {
                             FailureKind::MaxIterations => &mut c.cuts_max_iterations,
                             FailureKind::NoDescent => &mut c.cuts_no_descent,
                             // (an interrupted attempt returned above and is never cut)
+                            FailureKind::TimeError => &mut c.cuts_time_error,
                             FailureKind::Other | FailureKind::Interrupted => &mut c.cuts_other,
                         } += 1;
                         if cuts > self.settings.max_cuts || dt <= self.settings.dt_min * 1.0001 {
@@ -1681,10 +1795,13 @@ impl Simulation {
                                 self.t, dt, cuts - 1, f.reason, f.res_u, f.res_p, f.res_m
                             ));
                         }
-                        let shrink = if f.kind == FailureKind::TipAdvance {
-                            0.4
-                        } else {
-                            0.5
+                        let shrink = match (f.kind, self.settings.error_tolerance) {
+                            (FailureKind::TipAdvance, _) => 0.4,
+                            (FailureKind::TimeError, Some(tol)) => {
+                                error_retried = true;
+                                (0.9 * (tol / self.rejected_error).sqrt()).max(0.1)
+                            }
+                            _ => 0.5,
                         };
                         self.dt = (dt * shrink).max(self.settings.dt_min);
                     }
