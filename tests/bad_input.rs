@@ -497,6 +497,16 @@ fn cases() -> Vec<Bad> {
             "rock.poisson_ratio=0.7",
             &["rock.poisson_ratio"],
         ),
+        Bad::set(
+            "a tip-advance limit below one element (every advance would be cut to dt_min)",
+            "time.max_tip_advance_elements=0.5",
+            &["time.max_tip_advance_elements", "1"],
+        ),
+        Bad::set(
+            "a time-error tolerance above 1",
+            "time.error_tolerance=2",
+            &["time.error_tolerance"],
+        ),
     ]
 }
 

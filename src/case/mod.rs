@@ -1066,7 +1066,15 @@ impl Case {
             c.range("time.growth", g, 1.0, 10.0, true);
         }
         if let Some(v) = t.max_tip_advance_elements {
-            c.pos("time.max_tip_advance_elements", v);
+            // the advance is counted in whole elements: below 1, every step that moves the
+            // front would be cut down to dt_min
+            if c.finite("time.max_tip_advance_elements", v) && v < 1.0 {
+                c.fail(
+                    "time.max_tip_advance_elements",
+                    v,
+                    "must be at least 1 (the advance is counted in whole interface elements)",
+                );
+            }
         }
         if let Some(v) = t.error_tolerance {
             c.range("time.error_tolerance", v, 0.0, 1.0, false);
