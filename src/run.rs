@@ -211,7 +211,7 @@ fn history_row(sim: &Simulation, rep: Option<&StepReport>, met: &FractureMetrics
         factor_s: rep.map_or(0.0, |r| r.factor_s),
         time_error: rep
             .and_then(|r| r.time_error)
-            .map_or(0.0, |e| e[0].max(e[2])),
+            .map_or(0.0, crate::solve::controlled_time_error),
         cluster_lengths: cluster_lengths(&sim.model, met),
         extra: extra_values(sim, rep, met),
     }

@@ -218,6 +218,19 @@ pub struct StepReport {
     pub branches: BranchStats,
 }
 
+/// The time error `time.error_tolerance` controls: the larger of the u and p_m estimates of
+/// [`Simulation::time_error`] (p_f is left out: at a moving front it carries the jump of the
+/// nodes the front passes).
+pub fn controlled_time_error(e: [f64; 3]) -> f64 {
+    e[0].max(e[2])
+}
+
+/// Factor on a step of estimated error `err` that brings it to `tol`: backward Euler's local
+/// error grows as dt², so dt·√(tol/err), with a safety factor 0.9.
+fn error_step_factor(tol: f64, err: f64) -> f64 {
+    0.9 * (tol / err).sqrt()
+}
+
 /// Which way a step failed (what the step control and the counters act on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FailureKind {
@@ -1321,7 +1334,7 @@ impl Simulation {
         if let (true, Some(tol), Some(e)) =
             (self.error_reject, self.settings.error_tolerance, time_error)
         {
-            let err = e[0].max(e[2]);
+            let err = controlled_time_error(e);
             if err > 4.0 * tol && dt > self.settings.dt_min * 1.0001 {
                 if let Some(s) = saved {
                     self.restore_wetting(s);
@@ -1733,14 +1746,13 @@ impl Simulation {
                         if let (Some(tol), Some(e)) =
                             (self.settings.error_tolerance, rep.time_error)
                         {
-                            // backward Euler: the local error grows as dt², so the step that
-                            // meets the tolerance is dt·√(tol/err) (with a safety factor 0.9).
-                            // A step above 4× the tolerance was repeated once (TimeError);
+                            // a step above 4× the tolerance was repeated once (TimeError);
                             // not more: where the front crosses a node the estimate carries
                             // the jump, which shrinks only as dt, not dt²
-                            let err = e[0].max(e[2]);
+                            let err = controlled_time_error(e);
                             if err > 0.0 {
-                                let f = (0.9 * (tol / err).sqrt()).clamp(0.2, self.settings.growth);
+                                let f =
+                                    error_step_factor(tol, err).clamp(0.2, self.settings.growth);
                                 if dt * f < self.dt {
                                     self.dt = (dt * f).max(self.settings.dt_min);
                                     self.counters.error_limited_steps += 1;
@@ -1799,7 +1811,7 @@ impl Simulation {
                             (FailureKind::TipAdvance, _) => 0.4,
                             (FailureKind::TimeError, Some(tol)) => {
                                 error_retried = true;
-                                (0.9 * (tol / self.rejected_error).sqrt()).max(0.1)
+                                error_step_factor(tol, self.rejected_error).max(0.1)
                             }
                             _ => 0.5,
                         };
