@@ -10,6 +10,12 @@
 //! [`crate::verify_poro`] for Terzaghi and Mandel — with the observed order
 //! `log(e_{k-1}/e_k)/log(s_{k-1}/s_k)`, `s` the mesh size or the step factor. Output:
 //! `converge.md`, `converge.csv`, `error_vs_time.png`.
+//!
+//! `--meshes a.msh,b.msh,...` makes one rung per mesh instead (graded meshes refined only where
+//! the error is made; uniform refinement of a coarse base refines the bulk 4× per rung too).
+//! Each rung writes `rung.json` (what it ran and what it measured); a later ladder into the same
+//! folder reuses the rungs whose case, mesh, overrides and step factor are unchanged, so an
+//! interrupted ladder resumes (`--fresh` reruns all).
 
 use std::path::Path;
 
@@ -42,9 +48,12 @@ impl std::str::FromStr for Refine {
 pub type Ladder = (Vec<Rung>, [&'static str; 3]);
 
 /// One rung of the ladder.
-#[derive(Clone, Debug, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rung {
     pub refine: usize,
+    /// The mesh file of the rung when the ladder is a list of meshes (`--meshes`).
+    #[serde(default)]
+    pub mesh: Option<String>,
     /// Step factor 2^-k of this rung (1 when only the mesh is refined).
     pub dt_factor: f64,
     /// Length scale of the order: interface element length (KGD) or smallest mesh size.
@@ -56,17 +65,76 @@ pub struct Rung {
     pub errors: [f64; 3],
 }
 
-/// Runs the ladder and returns its rungs.
-#[allow(clippy::too_many_arguments)]
+/// What the rungs of a ladder are.
+#[derive(Clone, Debug)]
+pub struct LadderSpec {
+    /// Number of rungs when the mesh is refined uniformly (`mesh.refine = start + k`).
+    pub levels: usize,
+    pub start: usize,
+    pub mode: Refine,
+    /// One rung per mesh instead of uniform refinement (graded meshes, finer only where it
+    /// matters; each expected to halve the relevant h when `mode` is `Both`). Paths as given
+    /// on the command line (relative to the working folder).
+    pub meshes: Vec<std::path::PathBuf>,
+    /// Run every rung again, even those a previous ladder into the same folder finished.
+    pub fresh: bool,
+}
+
+/// The record of what a rung ran and what it measured (`rung.json` in its folder): a later
+/// ladder whose rung has the same record reuses the result instead of running it again.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+struct RungRecord {
+    case: String,
+    /// FNV-1a hash of the case file and the rung's mesh file.
+    inputs_hash: String,
+    sets: Vec<String>,
+    refine: usize,
+    dt_factor: f64,
+    rung: Rung,
+}
+
+fn reused(dir: &Path, rec: &RungRecord) -> Option<Rung> {
+    let t = std::fs::read_to_string(dir.join("rung.json")).ok()?;
+    let r: RungRecord = serde_json::from_str(&t).ok()?;
+    (r.case == rec.case
+        && r.inputs_hash == rec.inputs_hash
+        && r.sets == rec.sets
+        && r.refine == rec.refine
+        && r.dt_factor == rec.dt_factor)
+        .then_some(r.rung)
+}
+
+/// Runs the ladder and returns its rungs. A rung whose folder holds the result of the same
+/// case, mesh, overrides and step factor (`rung.json`) is not run again unless `spec.fresh`,
+/// so an interrupted ladder resumes at the rung it stopped in.
 pub fn ladder(
     case_path: &Path,
-    levels: usize,
-    start: usize,
-    mode: Refine,
+    spec: &LadderSpec,
     out: &Path,
     sets: &[String],
     quiet: bool,
 ) -> Result<Ladder, (i32, String)> {
+    let mode = spec.mode;
+    if !spec.meshes.is_empty() && mode == Refine::Time {
+        return Err((
+            2,
+            "converge: --meshes gives one mesh per rung; it cannot be combined with --in time"
+                .into(),
+        ));
+    }
+    // every mesh is checked before the first rung runs (a ladder of long rungs must not fail
+    // at its last one on a typo)
+    for m in &spec.meshes {
+        if !m.is_file() {
+            return Err((
+                2,
+                format!(
+                    "--meshes: {}: no such file (paths are relative to the working folder)",
+                    m.display()
+                ),
+            ));
+        }
+    }
     let base = Case::load(case_path, sets).map_err(|e| (2, e.to_string()))?;
     if base.verify.is_none() {
         return Err((
@@ -81,13 +149,29 @@ pub fn ladder(
         .verify
         .as_ref()
         .is_some_and(|v| crate::verify_poro::is_poro_solution(&v.solution));
+    let levels = if spec.meshes.is_empty() {
+        spec.levels
+    } else {
+        spec.meshes.len()
+    };
     let mut rungs = Vec::new();
     for k in 0..levels {
+        // a mesh rung is the case with its mesh.file replaced (absolute, so that it does not
+        // depend on the case's folder)
+        let mut rung_sets = sets.to_vec();
+        let mesh = spec.meshes.get(k);
+        let base = if let Some(m) = mesh {
+            let abs = std::path::absolute(m).map_err(|e| (2, format!("{}: {e}", m.display())))?;
+            rung_sets.push(format!("mesh.file={:?}", abs.display().to_string()));
+            Case::load(case_path, &rung_sets).map_err(|e| (2, format!("--meshes: {e}")))?
+        } else {
+            base.clone()
+        };
         let mut case = base.clone();
-        case.mesh.refine = if mode == Refine::Time {
+        case.mesh.refine = if mode == Refine::Time || mesh.is_some() {
             base.mesh.refine
         } else {
-            start + k
+            spec.start + k
         };
         let f = if mode == Refine::Space {
             1.0
@@ -107,12 +191,53 @@ pub fn ladder(
         }
         case.validate()
             .map_err(|e| (2, format!("{}: {e}", case_path.display())))?;
-        let dir = out.join(format!("level_{}", start + k));
+        let (dir, what) = match mesh {
+            Some(m) => {
+                let stem = m
+                    .file_stem()
+                    .map_or("mesh".into(), |s| s.to_string_lossy().to_string());
+                (
+                    out.join(format!("rung_{k}_{stem}")),
+                    format!("mesh {}", m.display()),
+                )
+            }
+            None => (
+                out.join(format!("level_{}", spec.start + k)),
+                format!("mesh.refine = {}", case.mesh.refine),
+            ),
+        };
+        let mut rec = RungRecord {
+            case: case_path.display().to_string(),
+            inputs_hash: crate::sweep::inputs_hash(case_path, &case.mesh.file),
+            sets: rung_sets.clone(),
+            refine: case.mesh.refine,
+            dt_factor: f,
+            rung: Rung {
+                refine: case.mesh.refine,
+                mesh: mesh.map(|m| m.display().to_string()),
+                dt_factor: f,
+                h_fracture_m: 0.0,
+                dofs: 0,
+                steps: 0,
+                newton_iterations: 0,
+                wall_time_s: 0.0,
+                errors: [0.0; 3],
+            },
+        };
+        if !spec.fresh {
+            if let Some(r) = reused(&dir, &rec) {
+                if !quiet {
+                    eprintln!(
+                        "converge: rung {k} ({what}, dt factor {f}): finished earlier in {}, not run again",
+                        dir.display()
+                    );
+                }
+                rungs.push(r);
+                continue;
+            }
+        }
         if !quiet {
-            eprintln!(
-                "converge: level {k} (mesh.refine = {}, dt factor {f}) ...",
-                case.mesh.refine
-            );
+            eprintln!("converge: rung {k} ({what}, dt factor {f}) ...");
         }
         let (errors, res) = if poro {
             let v = crate::verify_poro::verify_poro_case(case.clone(), case_path, &dir, true)?;
@@ -134,8 +259,6 @@ pub fn ladder(
         };
         let s = &res;
         let r = Rung {
-            refine: case.mesh.refine,
-            dt_factor: f,
             h_fracture_m: if s.mesh.h_fracture_m.is_finite() {
                 s.mesh.h_fracture_m
             } else {
@@ -146,7 +269,12 @@ pub fn ladder(
             newton_iterations: s.counters.newton_iterations,
             wall_time_s: s.wall_time_s,
             errors,
+            ..rec.rung.clone()
         };
+        rec.rung = r.clone();
+        let json = serde_json::to_string_pretty(&rec).map_err(|e| (4, e.to_string()))?;
+        std::fs::write(dir.join("rung.json"), json)
+            .map_err(|e| (4, format!("{}: {e}", dir.join("rung.json").display())))?;
         if !quiet {
             eprintln!(
                 "  dofs {}  steps {}  iters {}  {:.2} s  errors {:.3} %  {:.3} %  {:.3} %",
@@ -177,10 +305,11 @@ pub fn observed_order(rungs: &[Rung], k: usize, i: usize) -> Option<f64> {
     }
     let (a, b) = (rungs[k - 1].errors[i], rungs[k].errors[i]);
     let (r0, r1) = (&rungs[k - 1], &rungs[k]);
-    let ratio = if r0.refine == r1.refine {
-        r0.dt_factor / r1.dt_factor
-    } else {
+    // the mesh size when it changes between the rungs, else the step
+    let ratio = if (r0.h_fracture_m - r1.h_fracture_m).abs() > 1e-9 * r0.h_fracture_m {
         r0.h_fracture_m / r1.h_fracture_m
+    } else {
+        r0.dt_factor / r1.dt_factor
     };
     if a > 0.0 && b > 0.0 && ratio > 1.0 {
         Some((a / b).ln() / ratio.ln())
@@ -189,16 +318,23 @@ pub fn observed_order(rungs: &[Rung], k: usize, i: usize) -> Option<f64> {
     }
 }
 
+/// A mesh file as a rung's name: its file name.
+fn mesh_name(m: &str) -> String {
+    Path::new(m)
+        .file_name()
+        .map_or(m.to_string(), |f| f.to_string_lossy().to_string())
+}
+
 /// Markdown table of a ladder.
 pub fn table(rungs: &[Rung]) -> String {
     let mut s = String::from(
-        "| refine | dt factor | h (m) | dofs | steps | Newton it. | wall (s) | err 1 | order | err 2 | order | err 3 | order |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| rung | dt factor | h (m) | dofs | steps | Newton it. | wall (s) | err 1 | order | err 2 | order | err 3 | order |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, r) in rungs.iter().enumerate() {
         let o = |i| observed_order(rungs, k, i).map_or("—".to_string(), |v| format!("{v:.2}"));
         s += &format!(
             "| {} | {} | {:.4} | {} | {} | {} | {:.2} | {:.3} % | {} | {:.3} % | {} | {:.3} % | {} |\n",
-            r.refine,
+            r.mesh.as_deref().map_or(format!("refine {}", r.refine), mesh_name),
             r.dt_factor,
             r.h_fracture_m,
             r.dofs,
@@ -219,17 +355,18 @@ pub fn table(rungs: &[Rung]) -> String {
 /// `monofrac converge`.
 pub fn converge_command(
     case: &Path,
-    levels: usize,
-    start: usize,
-    mode: Refine,
+    spec: &LadderSpec,
     out: &Path,
     sets: &[String],
 ) -> Result<(), (i32, String)> {
-    if levels < 2 {
+    if spec.meshes.is_empty() && spec.levels < 2 {
         return Err((2, "--levels must be at least 2".into()));
     }
+    if spec.meshes.len() == 1 {
+        return Err((2, "--meshes: give at least two meshes".into()));
+    }
     std::fs::create_dir_all(out).map_err(|e| (4, format!("{}: {e}", out.display())))?;
-    let (rungs, names) = ladder(case, levels, start, mode, out, sets, false)?;
+    let (rungs, names) = ladder(case, spec, out, sets, false)?;
     let mut t = format!(
         "errors: 1 = {}, 2 = {}, 3 = {}\n\n",
         names[0], names[1], names[2]
@@ -239,15 +376,16 @@ pub fn converge_command(
     let io = |e: std::io::Error| (4, format!("{}: {e}", out.display()));
     std::fs::write(out.join("converge.md"), &t).map_err(io)?;
     let mut csv = format!(
-        "refine,dt_factor,h_m,dofs,steps,newton_iterations,wall_time_s,err_{},err_{},err_{}\n",
+        "refine,mesh,dt_factor,h_m,dofs,steps,newton_iterations,wall_time_s,err_{},err_{},err_{}\n",
         names[0].split(' ').next().unwrap_or("1"),
         names[1].split(' ').next().unwrap_or("2"),
         names[2].split(' ').next().unwrap_or("3")
     );
     for r in &rungs {
         csv += &format!(
-            "{},{},{:.6e},{},{},{},{:.4},{:.6e},{:.6e},{:.6e}\n",
+            "{},{},{},{:.6e},{},{},{},{:.4},{:.6e},{:.6e},{:.6e}\n",
             r.refine,
+            r.mesh.as_deref().unwrap_or(""),
             r.dt_factor,
             r.h_fracture_m,
             r.dofs,

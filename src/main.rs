@@ -84,6 +84,14 @@ enum Cmd {
         /// What each rung refines: both (mesh and steps), space, or time.
         #[arg(long = "in", default_value = "both")]
         refine: monofrac::converge::Refine,
+        /// One rung per mesh (comma-separated .msh paths, coarse to fine) instead of uniform
+        /// refinement; with --in both the steps are halved per rung, with --in space not.
+        #[arg(long, value_delimiter = ',', conflicts_with_all = ["levels", "start"])]
+        meshes: Vec<PathBuf>,
+        /// Run every rung again (a rung whose folder holds the result of the same inputs is
+        /// otherwise reused).
+        #[arg(long)]
+        fresh: bool,
         /// Output folder (default: out/converge/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -216,11 +224,20 @@ fn main() -> ExitCode {
             levels,
             start,
             refine,
+            meshes,
+            fresh,
             out,
             sets,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out/converge").join(stem(&case)));
-            monofrac::converge::converge_command(&case, levels, start, refine, &out, &sets)
+            let spec = monofrac::converge::LadderSpec {
+                levels,
+                start,
+                mode: refine,
+                meshes,
+                fresh,
+            };
+            monofrac::converge::converge_command(&case, &spec, &out, &sets)
         }
         Cmd::Sweep {
             case,

@@ -349,7 +349,7 @@ struct PointRecord {
 
 /// FNV-1a (64 bit) over the case file's and the mesh file's bytes: a change of either makes a
 /// finished point stale. Written here: one hash does not justify a crate.
-fn inputs_hash(case: &Path, mesh: &Path) -> String {
+pub(crate) fn inputs_hash(case: &Path, mesh: &Path) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for p in [case, mesh] {
         for b in std::fs::read(p).unwrap_or_default() {

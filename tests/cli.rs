@@ -629,3 +629,75 @@ fn an_interrupted_sweep_resumes_with_the_interrupted_point() {
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     assert_eq!(csv.matches(",completed,").count(), 2, "{csv}");
 }
+
+/// `monofrac converge --meshes`: one rung per mesh (Terzaghi on the coarse and the shipped
+/// mesh, same steps), the finer rung has the smaller pressure-profile error (P1 pressure, h
+/// 0.16 → 0.04 m: the Linf error of the profile falls with h; measured 0.98 → 0.35 %), a second
+/// ladder into the same folder reuses both rungs (same table), a changed override reruns them,
+/// and a single mesh or a missing one is a one-line error with exit code 2.
+#[test]
+fn converge_over_a_list_of_meshes_resumes_finished_rungs() {
+    let out = tmp("converge-meshes");
+    let o = out.to_str().unwrap();
+    let meshes = "meshes/terzaghi_coarse.msh,meshes/terzaghi.msh";
+    let args = [
+        "converge",
+        "cases/terzaghi.toml",
+        "--meshes",
+        meshes,
+        "--in",
+        "space",
+        "--out",
+        o,
+    ];
+    let r1 = monofrac(&args);
+    assert!(r1.status.success(), "{}", stderr(&r1));
+    let csv = std::fs::read_to_string(out.join("converge.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0][1], "meshes/terzaghi_coarse.msh");
+    let h: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    let e: Vec<f64> = rows.iter().map(|r| r[8].parse().unwrap()).collect();
+    assert!(h[1] < 0.5 * h[0], "h {h:?}");
+    assert!(e[1] < e[0], "pressure-profile errors {e:?}");
+    assert!(out.join("error_vs_time.png").exists());
+    let r2 = monofrac(&args);
+    assert!(r2.status.success(), "{}", stderr(&r2));
+    assert_eq!(stderr(&r2).matches("not run again").count(), 2);
+    assert_eq!(
+        std::fs::read_to_string(out.join("converge.md")).unwrap(),
+        String::from_utf8_lossy(&r1.stdout)
+            .trim_end()
+            .trim_end_matches(&format!("written: {}", out.join("converge.md").display()))
+            .trim_end()
+            .to_string()
+            + "\n"
+    );
+    let mut changed = args.to_vec();
+    changed.extend(["--set", "fluid.viscosity=2e-3"]);
+    let r3 = monofrac(&changed);
+    assert!(r3.status.success(), "{}", stderr(&r3));
+    assert_eq!(stderr(&r3).matches("not run again").count(), 0);
+    for bad in [
+        "meshes/terzaghi.msh",
+        "meshes/terzaghi_coarse.msh,meshes/nope.msh",
+    ] {
+        let r = monofrac(&[
+            "converge",
+            "cases/terzaghi.toml",
+            "--meshes",
+            bad,
+            "--out",
+            o,
+        ]);
+        assert_eq!(r.status.code(), Some(2), "{bad}: {}", stderr(&r));
+        let e = stderr(&r);
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(!e.contains("panicked"), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
