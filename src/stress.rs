@@ -163,6 +163,12 @@ pub fn scenes() -> Vec<Scene> {
             sets(&["fluid.viscosity=1e-4"]),
         ),
         s(
+            "visc-1e-4-error-control",
+            "viscosity 1e-4 Pa s, time.error_tolerance 1e-3",
+            M,
+            sets(&["fluid.viscosity=1e-4", "time.error_tolerance=1e-3"]),
+        ),
+        s(
             "visc-1",
             "viscosity 1 Pa s (gel)",
             M,

@@ -1322,7 +1322,7 @@ impl Simulation {
         self.step_boundary_inflow = (self.assembler.fixed_sum(&self.model.dofs, Field::Pm)
             + self.model.matrix_inflow_rate)
             * dt;
-        let time_error = self.time_error(&x, dt);
+        let time_error = self.time_error(&x, dt, &dmg);
         if self.debug {
             if let Some(e) = time_error {
                 eprintln!(
@@ -1400,8 +1400,12 @@ impl Simulation {
     /// predictor): for backward Euler, LTE ≈ dt/(dt + dt_prev) · (x_new − x_pred). Returned per
     /// field (u, p_f, p_m) as the RMS of the estimate over the RMS of the change since t = 0
     /// (p_f over the pressure nodes active at the start of the step: a node the step wets jumps
-    /// from its dry value). `None` before two committed states exist.
-    pub fn time_error(&self, x_new: &[f64], dt: f64) -> Option<[f64; 3]> {
+    /// from its dry value; u without the face nodes of the interface elements whose damage the
+    /// step changes, `dmg` being the damage at its end: where a point passes onset or failure
+    /// the opening has a kink in time the extrapolation cannot follow, and its jump shrinks
+    /// only as dt, so a control on it cuts the step wherever a front moves). `None` before two
+    /// committed states exist.
+    pub fn time_error(&self, x_new: &[f64], dt: f64, dmg: &[[f64; 3]]) -> Option<[f64; 3]> {
         if self.counters.steps == 0 || self.dt_prev <= 0.0 || x_new.len() != self.x.len() {
             return None;
         }
@@ -1420,8 +1424,21 @@ impl Simulation {
             acc[k][0] += e * e;
             acc[k][1] += s * s;
         };
-        for v in 0..2 * d.n_nodes {
-            add(0, v);
+        let mut front = vec![false; d.n_nodes];
+        for (e, g) in self.model.geo.elems.iter().enumerate() {
+            let before = self.hist.damage.get(e).copied().unwrap_or([0.0; 3]);
+            if dmg.get(e).is_some_and(|a| *a != before) {
+                for k in 0..g.npt {
+                    front[g.plus[k]] = true;
+                    front[g.minus[k]] = true;
+                }
+            }
+        }
+        for (node, &skip) in front.iter().enumerate() {
+            if !skip {
+                add(0, d.u_var(node, 0));
+                add(0, d.u_var(node, 1));
+            }
         }
         for k in 0..d.n_pnodes {
             if self.pnode_active.get(k).copied().unwrap_or(false) {
