@@ -129,6 +129,10 @@ enum Cmd {
         /// Points run at once (each run is single-threaded: up to the number of cores).
         #[arg(long, short, default_value_t = 1)]
         jobs: usize,
+        /// Each point writes a checkpoint every N accepted steps and at a stop signal; a later
+        /// sweep continues an interrupted point from its last checkpoint instead of rerunning it.
+        #[arg(long, default_value_t = 0)]
+        checkpoint_every: usize,
     },
 }
 
@@ -249,11 +253,13 @@ fn main() -> ExitCode {
             no_fields,
             quiet,
             jobs,
+            checkpoint_every,
         } => {
             let out = out.unwrap_or_else(|| PathBuf::from("out/sweep").join(stem(&case)));
             let opts = monofrac::run::RunOptions {
                 quiet,
                 no_fields,
+                checkpoint_every,
                 ..Default::default()
             };
             let spec = monofrac::sweep::SweepSpec {

@@ -372,6 +372,33 @@ fn finished_earlier(dir: &Path, rec: &PointRecord) -> bool {
     same && dir.join("summary.json").exists() && row_status(dir) != "interrupted"
 }
 
+/// The last checkpoint (`checkpoints/step_<N>.ckpt`, largest N) of an unfinished point whose
+/// record is `rec`: a sweep run with `--checkpoint-every` and stopped continues from it.
+fn resumable_checkpoint(dir: &Path, rec: &PointRecord) -> Option<PathBuf> {
+    let same = std::fs::read_to_string(dir.join("sweep_point.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
+        .is_some_and(|r| r == *rec);
+    if !same {
+        return None;
+    }
+    std::fs::read_dir(dir.join("checkpoints"))
+        .ok()?
+        .filter_map(|e| {
+            let p = e.ok()?.path();
+            let n = p
+                .file_name()?
+                .to_str()?
+                .strip_prefix("step_")?
+                .strip_suffix(".ckpt")?
+                .parse::<usize>()
+                .ok()?;
+            Some((n, p))
+        })
+        .max_by_key(|(n, _)| *n)
+        .map(|(_, p)| p)
+}
+
 /// What to sweep: the `--vary` keys, a `--schedule` file, whether to rerun finished points.
 #[derive(Clone, Debug, Default)]
 pub struct SweepSpec {
@@ -526,20 +553,54 @@ pub fn sweep_command(
                     );
                     row_status(dir) != "completed"
                 } else {
-                    println!(
-                        "sweep [{}/{n}] {name} (elapsed {:.0} s)",
-                        i + 1,
-                        wall.elapsed().as_secs_f64()
-                    );
+                    // an interrupted point of the same inputs continues from its last checkpoint
+                    let resume = (!spec.fresh && opts.checkpoint_every > 0)
+                        .then(|| resumable_checkpoint(dir, rec))
+                        .flatten();
+                    match &resume {
+                        Some(ck) => println!(
+                            "sweep [{}/{n}] {name} (elapsed {:.0} s): continuing from {}",
+                            i + 1,
+                            wall.elapsed().as_secs_f64(),
+                            ck.display()
+                        ),
+                        None => println!(
+                            "sweep [{}/{n}] {name} (elapsed {:.0} s)",
+                            i + 1,
+                            wall.elapsed().as_secs_f64()
+                        ),
+                    }
                     // a stale summary from an earlier sweep must not stand in for this run's
                     let _ = std::fs::remove_file(dir.join("summary.json"));
                     let _ = std::fs::remove_file(dir.join("fracture_geometry.csv"));
                     let _ = std::fs::create_dir_all(dir);
+                    if resume.is_none() {
+                        // checkpoints of other inputs or of a fresh rerun must not be resumed
+                        let _ = std::fs::remove_dir_all(dir.join("checkpoints"));
+                    }
                     let _ = std::fs::write(
                         dir.join("sweep_point.json"),
                         serde_json::to_string_pretty(rec).unwrap_or_default(),
                     );
-                    match run_case(case, &rec.sets, dir, opts) {
+                    let res = match &resume {
+                        Some(ck) => {
+                            match crate::run::restart_case(ck, Some(case), &rec.sets, Some(dir), opts)
+                            {
+                                // a checkpoint this build cannot read: the point runs again
+                                Err(crate::run::RunError::Input(e)) => {
+                                    println!(
+                                        "sweep [{}/{n}] {name}: cannot continue ({e}); running it again",
+                                        i + 1
+                                    );
+                                    let _ = std::fs::remove_dir_all(dir.join("checkpoints"));
+                                    run_case(case, &rec.sets, dir, opts)
+                                }
+                                r => r,
+                            }
+                        }
+                        None => run_case(case, &rec.sets, dir, opts),
+                    };
+                    match res {
                         Ok(_) => false,
                         Err(e) => {
                             println!("sweep [{}/{n}] {name}: {e}", i + 1);

@@ -701,3 +701,81 @@ fn converge_over_a_list_of_meshes_resumes_finished_rungs() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `sweep --checkpoint-every N`: a point stopped by SIGTERM leaves a checkpoint of its last
+/// converged step, and the same command continues it from there instead of from t = 0; a
+/// restart repeats the uninterrupted run bit for bit (tests/restart.rs), so the continued
+/// point's row equals that of an uninterrupted sweep in every column but the wall time and the
+/// Newton iterations, which include those of the attempt the signal abandoned.
+#[test]
+fn an_interrupted_sweep_continues_its_point_from_the_checkpoint() {
+    let d = tmp("sweep-ckpt");
+    let args = |out: &Path| -> Vec<String> {
+        [
+            "sweep",
+            "cases/kgd_viscosity.toml",
+            "--vary",
+            "injection.rate=1e-3",
+            "--set",
+            "time.end=4",
+            "--set",
+            "time.output_times=[4]",
+            "--set",
+            "verify.times=[4]",
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+            "--no-fields",
+            "--checkpoint-every",
+            "1000",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let (out, whole) = (d.join("stopped"), d.join("whole"));
+    let a = args(&out);
+    let a: Vec<&str> = a.iter().map(String::as_str).collect();
+    let point = out.join("injection.rate=1e-3");
+    let o = terminate_when(&a, &point.join("history.csv"), 6);
+    assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
+    assert!(point.join("checkpoints").read_dir().unwrap().count() >= 1);
+    let o = monofrac(&a);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let so = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(so.contains("continuing from"), "{so}");
+    let b = args(&whole);
+    let b: Vec<&str> = b.iter().map(String::as_str).collect();
+    let o = monofrac(&b);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = |dir: &Path| -> (Vec<String>, Vec<String>) {
+        let t = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+        let mut l = t.lines();
+        let head: Vec<String> = l.next().unwrap().split(',').map(String::from).collect();
+        let row: Vec<String> = l.next().unwrap().split(',').map(String::from).collect();
+        (head, row)
+    };
+    let ((head, r1), (_, r2)) = (rows(&out), rows(&whole));
+    assert_eq!(
+        r1[head.iter().position(|h| h == "status").unwrap()],
+        "completed"
+    );
+    let differ: Vec<String> = head
+        .iter()
+        .enumerate()
+        .filter(|(k, h)| {
+            !matches!(h.as_str(), "wall_time_s" | "newton_iterations") && r1[*k] != r2[*k]
+        })
+        .map(|(k, h)| format!("{h}: {} vs {}", r1[k], r2[k]))
+        .collect();
+    assert!(differ.is_empty(), "{differ:?}");
+    // the iterations count the work done, the abandoned attempt's included (at most one
+    // attempt's worth: solver.max_newton_iterations = 25)
+    let it = head.iter().position(|h| h == "newton_iterations").unwrap();
+    let (i1, i2): (usize, usize) = (r1[it].parse().unwrap(), r2[it].parse().unwrap());
+    assert!(
+        i1 >= i2 && i1 <= i2 + 25,
+        "Newton iterations {i1} continued, {i2} whole"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
