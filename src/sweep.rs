@@ -365,21 +365,21 @@ pub(crate) fn inputs_hash(case: &Path, mesh: &Path) -> String {
 /// Whether `dir` holds a finished run of exactly `rec` (its record matches and it wrote its
 /// summary, completed or failed; an interrupted point is not finished).
 fn finished_earlier(dir: &Path, rec: &PointRecord) -> bool {
-    let same = std::fs::read_to_string(dir.join("sweep_point.json"))
+    same_record(dir, rec) && dir.join("summary.json").exists() && row_status(dir) != "interrupted"
+}
+
+/// Whether `dir` last ran the point `rec` (its `sweep_point.json` matches).
+fn same_record(dir: &Path, rec: &PointRecord) -> bool {
+    std::fs::read_to_string(dir.join("sweep_point.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
-        .is_some_and(|r| r == *rec);
-    same && dir.join("summary.json").exists() && row_status(dir) != "interrupted"
+        .is_some_and(|r| r == *rec)
 }
 
 /// The last checkpoint (`checkpoints/step_<N>.ckpt`, largest N) of an unfinished point whose
 /// record is `rec`: a sweep run with `--checkpoint-every` and stopped continues from it.
 fn resumable_checkpoint(dir: &Path, rec: &PointRecord) -> Option<PathBuf> {
-    let same = std::fs::read_to_string(dir.join("sweep_point.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<PointRecord>(&t).ok())
-        .is_some_and(|r| r == *rec);
-    if !same {
+    if !same_record(dir, rec) {
         return None;
     }
     std::fs::read_dir(dir.join("checkpoints"))
