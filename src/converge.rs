@@ -78,6 +78,8 @@ pub struct LadderSpec {
     pub meshes: Vec<std::path::PathBuf>,
     /// Run every rung again, even those a previous ladder into the same folder finished.
     pub fresh: bool,
+    /// Per-step progress of the runs on stderr (a rung of a long case takes tens of minutes).
+    pub progress: bool,
 }
 
 /// The record of what a rung ran and what it measured (`rung.json` in its folder): a later
@@ -248,7 +250,7 @@ pub fn ladder(
                 case_path,
                 &dir,
                 &RunOptions {
-                    quiet: true,
+                    quiet: quiet || !spec.progress,
                     no_fields: true,
                     ..Default::default()
                 },

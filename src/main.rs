@@ -92,6 +92,9 @@ enum Cmd {
         /// otherwise reused).
         #[arg(long)]
         fresh: bool,
+        /// No per-step progress of the rungs' runs.
+        #[arg(long, short)]
+        quiet: bool,
         /// Output folder (default: out/converge/<case name>).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -230,6 +233,7 @@ fn main() -> ExitCode {
             refine,
             meshes,
             fresh,
+            quiet,
             out,
             sets,
         } => {
@@ -240,6 +244,7 @@ fn main() -> ExitCode {
                 mode: refine,
                 meshes,
                 fresh,
+                progress: !quiet,
             };
             monofrac::converge::converge_command(&case, &spec, &out, &sets)
         }
