@@ -459,8 +459,17 @@ impl Axis {
                 (a, b)
             };
             let m = 0.05 * (b - a);
+            // plotters labels a log axis at powers of ten (and multiples of the one below the
+            // range): a range inside one decade (wall times of 1 200–2 200 s) would get no tick
+            // label at all, so it starts at the power of ten below it
+            let lo = a - m;
+            let lo = if (b + m).floor() == lo.floor() {
+                lo.floor()
+            } else {
+                lo
+            };
             Axis {
-                lo: 10f64.powf(a - m),
+                lo: 10f64.powf(lo),
                 hi: 10f64.powf(b + m),
                 log,
             }
@@ -1355,5 +1364,17 @@ mod tests {
         assert_ne!(palette(10), palette(11));
         let a = Axis::from_data(1e-10, 1.0, true);
         assert!(a.lo < 1e-10 && a.hi > 1.0);
+        // a log range inside one decade reaches down to the power of ten below it, so that
+        // plotters has a key point (a label) on it; one that spans a power keeps its margin
+        let a = Axis::from_data(1217.0, 2196.0, true);
+        assert!(a.lo == 1000.0 && a.hi > 2196.0 && a.hi < 2500.0, "{a:?}");
+        let coord: LogCoord<f64> = (a.lo..a.hi).log_scale().into();
+        assert!(
+            coord.key_points(10).len() >= 2,
+            "{:?}",
+            coord.key_points(10)
+        );
+        let a = Axis::from_data(800.0, 2196.0, true);
+        assert!(a.lo < 800.0 && a.lo > 700.0, "{a:?}");
     }
 }
