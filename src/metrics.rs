@@ -176,7 +176,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
         return m;
     }
     if model.clusters.len() == 1 {
-        cluster_metrics(model, x, h, &broken, 0, &mut m);
+        cluster_metrics(model, x, h, &broken, &|_| true, 0, &mut m);
         let ifs = &model.mesh.interfaces;
         if ifs.n_lines > 0 && (0..ne).any(|e| !ifs.on_line(e)) {
             let notch: f64 = (0..ne)
@@ -189,13 +189,14 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     }
     // several clusters: each fracture's own metrics; the network-wide fields are those of the
     // longest fracture, with the branch count summed over the clusters
+    let owner = network_owner(model, h, &broken);
     let mut per = Vec::new();
     for c in 0..model.clusters.len() {
         let mut mc = FractureMetrics {
             fracture_volume_model: cluster_volume(model, x, h, c),
             ..Default::default()
         };
-        cluster_metrics(model, x, h, &broken, c, &mut mc);
+        cluster_metrics(model, x, h, &broken, &|e| owner[e] == c, c, &mut mc);
         per.push(mc);
     }
     let share = model.share();
@@ -237,6 +238,49 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     m
 }
 
+/// The cluster each conducting (broken or wetted) interface element belongs to: the one
+/// nearest to it along the conducting network (multi-source shortest paths from the clusters'
+/// injection nodes; an element goes with its nearer end). Where two clusters' fractures have
+/// coalesced, each keeps its own stem and the part beyond the junction goes to the nearer one,
+/// so the clusters' lengths add up to the network instead of counting the merged part once per
+/// cluster. `usize::MAX` for elements no cluster reaches.
+fn network_owner(model: &Model, h: &History, broken: &dyn Fn(usize) -> bool) -> Vec<usize> {
+    let geo = &model.geo;
+    let sources: Vec<usize> = model.clusters.iter().map(|c| c.pnode).collect();
+    let (dist, prev) =
+        crate::model::network_distances(&model.padj, geo, &sources, |e| broken(e) || h.wet[e]);
+    // label each reached node with its source, in order of distance (a node's predecessor is
+    // nearer, so it is labelled first)
+    let mut label = vec![usize::MAX; dist.len()];
+    for (i, &s) in sources.iter().enumerate() {
+        if label[s] == usize::MAX {
+            label[s] = i;
+        }
+    }
+    let mut order: Vec<usize> = (0..dist.len()).filter(|&v| dist[v].is_finite()).collect();
+    order.sort_by(|&a, &b| dist[a].total_cmp(&dist[b]));
+    for v in order {
+        if label[v] == usize::MAX && prev[v] != usize::MAX {
+            label[v] = label[prev[v]];
+        }
+    }
+    geo.elems
+        .iter()
+        .enumerate()
+        .map(|(e, g)| {
+            if !(broken(e) || h.wet[e]) {
+                return usize::MAX;
+            }
+            let (a, b) = (g.pnodes[0], g.pnodes[1]);
+            if dist[a] <= dist[b] {
+                label[a]
+            } else {
+                label[b]
+            }
+        })
+        .collect()
+}
+
 /// Fluid stored in the wetted elements nearer to cluster `c` than to any other (m², modelled).
 fn cluster_volume(model: &Model, x: &[f64], h: &History, c: usize) -> f64 {
     let Some(st) = &model.storage else {
@@ -258,12 +302,14 @@ fn cluster_volume(model: &Model, x: &[f64], h: &History, c: usize) -> f64 {
 }
 
 /// The metrics of the fracture grown from cluster `c` (its inlet, tip, chord, branches) into
-/// `m`; `m.fracture_volume_model` is the fluid it holds.
+/// `m`; `m.fracture_volume_model` is the fluid it holds. Its length, tips and chord count only
+/// the elements `owns` (its part of a network it shares with other clusters: [`network_owner`]).
 fn cluster_metrics(
     model: &Model,
     x: &[f64],
     h: &History,
     broken: &dyn Fn(usize) -> bool,
+    owns: &dyn Fn(usize) -> bool,
     c: usize,
     m: &mut FractureMetrics,
 ) {
@@ -323,7 +369,7 @@ fn cluster_metrics(
         let g = &geo.elems[e];
         let (pa, pb) = (g.pnodes[0], g.pnodes[1]);
         let (da, db) = (dist[pa], dist[pb]);
-        if !(reached[pa] || reached[pb]) || !da.is_finite() || !db.is_finite() {
+        if !(reached[pa] || reached[pb]) || !da.is_finite() || !db.is_finite() || !owns(e) {
             continue;
         }
         // points ordered from the near end to the far end, with their distances
@@ -374,7 +420,7 @@ fn cluster_metrics(
     let mut far = x_inj;
     for e in 0..ne {
         let g = &geo.elems[e];
-        if !(broken(e) && reached[g.pnodes[0]] && reached[g.pnodes[1]]) {
+        if !(broken(e) && reached[g.pnodes[0]] && reached[g.pnodes[1]] && owns(e)) {
             continue;
         }
         connected_length += g.length;

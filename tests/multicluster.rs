@@ -329,3 +329,53 @@ fn free_paths_deflect_more_at_low_stress_difference() {
         "deflections {dl:?} at 2 MPa, {db:?} at 7 MPa (degrees from S_Hmax)"
     );
 }
+
+/// Metrics of coalesced fractures (docs/study.md: at 5 m spacing on free paths the middle and
+/// the right fracture join): each cluster's length is its part of the merged network, the
+/// elements nearest to it along the network, so the clusters' lengths add up to the broken
+/// network instead of crediting the merged part to every cluster it reaches. No solve: on the
+/// coarse free-path mesh (every edge of the zone an interface) a broken path is laid along the
+/// shortest chain of interfaces from the middle cluster to the right one, on top of the
+/// notches. Counted whole per cluster, the middle and the right one would each get all of it.
+#[test]
+fn coalesced_fractures_share_their_network_length() {
+    let case = common::case(
+        "multicluster_free",
+        &["mesh.file=\"../meshes/multicluster_free_coarse.msh\""],
+    );
+    let model = monofrac::model::Model::new(case).unwrap();
+    let mut h = model.hist0.clone();
+    let (a, b) = (model.clusters[1].pnode, model.clusters[2].pnode);
+    let (dist, prev) = monofrac::model::network_distances(&model.padj, &model.geo, &[a], |_| true);
+    assert!(dist[b].is_finite());
+    let mut v = b;
+    let mut path = Vec::new();
+    while v != a {
+        let u = prev[v];
+        let &(_, e) = model.padj[v].iter().find(|&&(w, _)| w == u).unwrap();
+        path.push(e);
+        v = u;
+    }
+    for &e in &path {
+        for k in 0..model.geo.elems[e].npt {
+            h.damage[e][k] = 1.0;
+            h.ratio[e][k] = 1.0;
+        }
+    }
+    let m = monofrac::metrics::fracture_metrics(&model, &model.x0, &h);
+    let share = model.share();
+    let lengths: Vec<f64> = m.clusters.iter().map(|c| c.length_m * share).collect();
+    let sum: f64 = lengths.iter().sum();
+    assert!(
+        (sum - m.network_length_m).abs() <= 1e-9 * m.network_length_m,
+        "cluster lengths (modelled) {lengths:?} sum to {sum}, network {} m",
+        m.network_length_m
+    );
+    let path_length: f64 = path.iter().map(|&e| model.geo.elems[e].length).sum();
+    // the path is split between its two ends: each keeps at least a quarter of it (with the
+    // per-cluster reach counted whole the two were credited 15.5 m each of a 17.5 m network)
+    assert!(
+        lengths[1] > 0.25 * path_length && lengths[2] > 0.25 * path_length,
+        "the joining path ({path_length} m) split as {lengths:?}"
+    );
+}
