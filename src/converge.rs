@@ -90,8 +90,7 @@ struct RungRecord {
     /// FNV-1a hash of the case file and the rung's mesh file.
     inputs_hash: String,
     sets: Vec<String>,
-    refine: usize,
-    dt_factor: f64,
+    /// What the rung measured (its refinement level and step factor are part of the record).
     rung: Rung,
 }
 
@@ -101,8 +100,8 @@ fn reused(dir: &Path, rec: &RungRecord) -> Option<Rung> {
     (r.case == rec.case
         && r.inputs_hash == rec.inputs_hash
         && r.sets == rec.sets
-        && r.refine == rec.refine
-        && r.dt_factor == rec.dt_factor)
+        && r.rung.refine == rec.rung.refine
+        && r.rung.dt_factor == rec.rung.dt_factor)
         .then_some(r.rung)
 }
 
@@ -212,8 +211,6 @@ pub fn ladder(
             case: case_path.display().to_string(),
             inputs_hash: crate::sweep::inputs_hash(case_path, &case.mesh.file),
             sets: rung_sets.clone(),
-            refine: case.mesh.refine,
-            dt_factor: f,
             rung: Rung {
                 refine: case.mesh.refine,
                 mesh: mesh.map(|m| m.display().to_string()),

@@ -590,20 +590,14 @@ fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
     assert_eq!(s["time_reached_s"], s["time_end_s"]);
 }
 
-/// A sweep stopped by SIGTERM starts no further point, tabulates the interrupted one as such
-/// and exits with 143; the same command afterwards runs the interrupted point again and then
-/// the rest, instead of taking the interrupted one as finished.
-#[test]
-fn an_interrupted_sweep_resumes_with_the_interrupted_point() {
-    let d = tmp("sweep-sigterm");
-    let out = d.join("out");
-    let args = [
+/// `monofrac sweep cases/kgd_viscosity.toml --vary VARY` over the first 4 s into `out`, quiet,
+/// without fields, with `extra` options.
+fn short_viscosity_sweep(vary: &str, out: &Path, extra: &[&str]) -> Vec<String> {
+    let mut a: Vec<String> = [
         "sweep",
         "cases/kgd_viscosity.toml",
         "--vary",
-        "injection.rate=1e-3,1.2e-3",
-        "--jobs",
-        "1",
+        vary,
         "--set",
         "time.end=4",
         "--set",
@@ -614,7 +608,23 @@ fn an_interrupted_sweep_resumes_with_the_interrupted_point() {
         out.to_str().unwrap(),
         "-q",
         "--no-fields",
-    ];
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    a.extend(extra.iter().map(|s| s.to_string()));
+    a
+}
+
+/// A sweep stopped by SIGTERM starts no further point, tabulates the interrupted one as such
+/// and exits with 143; the same command afterwards runs the interrupted point again and then
+/// the rest, instead of taking the interrupted one as finished.
+#[test]
+fn an_interrupted_sweep_resumes_with_the_interrupted_point() {
+    let d = tmp("sweep-sigterm");
+    let out = d.join("out");
+    let args = short_viscosity_sweep("injection.rate=1e-3,1.2e-3", &out, &["--jobs", "1"]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let first = out.join("injection.rate=1e-3");
     let o = terminate_when(&args, &first.join("history.csv"), 4);
     assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
@@ -710,28 +720,8 @@ fn converge_over_a_list_of_meshes_resumes_finished_rungs() {
 #[test]
 fn an_interrupted_sweep_continues_its_point_from_the_checkpoint() {
     let d = tmp("sweep-ckpt");
-    let args = |out: &Path| -> Vec<String> {
-        [
-            "sweep",
-            "cases/kgd_viscosity.toml",
-            "--vary",
-            "injection.rate=1e-3",
-            "--set",
-            "time.end=4",
-            "--set",
-            "time.output_times=[4]",
-            "--set",
-            "verify.times=[4]",
-            "--out",
-            out.to_str().unwrap(),
-            "-q",
-            "--no-fields",
-            "--checkpoint-every",
-            "1000",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
+    let args = |out: &Path| {
+        short_viscosity_sweep("injection.rate=1e-3", out, &["--checkpoint-every", "1000"])
     };
     let (out, whole) = (d.join("stopped"), d.join("whole"));
     let a = args(&out);
