@@ -193,7 +193,7 @@ pub fn fracture_metrics(model: &Model, x: &[f64], h: &History) -> FractureMetric
     let mut per = Vec::new();
     for c in 0..model.clusters.len() {
         let mut mc = FractureMetrics {
-            fracture_volume_model: cluster_volume(model, x, h, c),
+            fracture_volume_model: cluster_volume(model, x, h, &owner, c),
             ..Default::default()
         };
         cluster_metrics(model, x, h, &broken, &|e| owner[e] == c, c, &mut mc);
@@ -281,8 +281,12 @@ fn network_owner(model: &Model, h: &History, broken: &dyn Fn(usize) -> bool) -> 
         .collect()
 }
 
-/// Fluid stored in the wetted elements nearer to cluster `c` than to any other (m², modelled).
-fn cluster_volume(model: &Model, x: &[f64], h: &History, c: usize) -> f64 {
+/// Fluid stored in the wetted elements of cluster `c` (m², modelled): those `owner` gives it
+/// ([`network_owner`]: nearest along the conducting network, the partition its length uses),
+/// and wetted elements no cluster reaches through the network by the nearest cluster over all
+/// interface edges. So the clusters' volumes add up to the fracture volume, and a cluster's
+/// volume and length are counted over the same elements.
+fn cluster_volume(model: &Model, x: &[f64], h: &History, owner: &[usize], c: usize) -> f64 {
     let Some(st) = &model.storage else {
         return 0.0;
     };
@@ -293,7 +297,11 @@ fn cluster_volume(model: &Model, x: &[f64], h: &History, c: usize) -> f64 {
     };
     let mut v = 0.0;
     for (e, g) in model.geo.elems.iter().enumerate() {
-        if h.wet[e] && nearest(g.pnodes[0]) == c {
+        let mine = match owner[e] {
+            usize::MAX => nearest(g.pnodes[0]) == c,
+            o => o == c,
+        };
+        if h.wet[e] && mine {
             let w = st.content(e, x);
             v += w[0] + w[1];
         }

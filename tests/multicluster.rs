@@ -379,3 +379,65 @@ fn coalesced_fractures_share_their_network_length() {
         "the joining path ({path_length} m) split as {lengths:?}"
     );
 }
+
+/// A cluster's fluid volume is counted over the elements its length is: a stub laid from the
+/// middle cluster towards the right one, stopping two elements short of it, is the middle
+/// cluster's alone, volume and length (before, the volume went to the cluster nearest over all
+/// edges, so the stub's end was the right cluster's fluid while its length was the middle's).
+#[test]
+fn a_clusters_volume_is_counted_over_its_own_network() {
+    let case = common::case(
+        "multicluster_free",
+        &["mesh.file=\"../meshes/multicluster_free_coarse.msh\""],
+    );
+    let model = monofrac::model::Model::new(case).unwrap();
+    let mut h = model.hist0.clone();
+    let mut x = model.x0.clone();
+    let (a, b) = (model.clusters[1].pnode, model.clusters[2].pnode);
+    let (dist, prev) = monofrac::model::network_distances(&model.padj, &model.geo, &[a], |_| true);
+    assert!(dist[b].is_finite());
+    let mut v = b;
+    let mut path = Vec::new();
+    while v != a {
+        let u = prev[v];
+        let &(_, e) = model.padj[v].iter().find(|&&(w, _)| w == u).unwrap();
+        path.push(e);
+        v = u;
+    }
+    // `path` runs from b to a; the stub leaves out the two elements at b
+    assert!(path.len() >= 6, "path of {} elements", path.len());
+    let stub = &path[2..];
+    let w = 1e-3;
+    for &e in stub {
+        let g = &model.geo.elems[e];
+        for k in 0..g.npt {
+            h.damage[e][k] = 1.0;
+            h.ratio[e][k] = 1.0;
+            x[2 * g.plus[k]] += g.n[k][0] * w;
+            x[2 * g.plus[k] + 1] += g.n[k][1] * w;
+        }
+        h.wet[e] = true;
+    }
+    let m = monofrac::metrics::fracture_metrics(&model, &x, &h);
+    let share = model.share();
+    let volumes: Vec<f64> = m.clusters.iter().map(|c| c.volume_m2 * share).collect();
+    let lengths: Vec<f64> = m.clusters.iter().map(|c| c.length_m * share).collect();
+    let total = m.fracture_volume_model;
+    assert!(total > 0.0);
+    let sum: f64 = volumes.iter().sum();
+    assert!(
+        (sum - total).abs() <= 1e-12 * total,
+        "cluster volumes {volumes:?} sum to {sum}, fractures hold {total}"
+    );
+    // the other clusters keep their dry notches: no fluid, and the length they had before
+    let m0 = monofrac::metrics::fracture_metrics(&model, &model.x0, &model.hist0);
+    let notches: Vec<f64> = m0.clusters.iter().map(|c| c.length_m * share).collect();
+    assert!(
+        volumes[0] == 0.0 && volumes[2] == 0.0,
+        "the stub's fluid is the middle cluster's: volumes {volumes:?}"
+    );
+    assert!(
+        lengths[0] == notches[0] && lengths[2] == notches[2] && lengths[1] > notches[1],
+        "the stub's length is the middle cluster's: lengths {lengths:?}, notches {notches:?}"
+    );
+}
