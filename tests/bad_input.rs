@@ -427,6 +427,15 @@ fn cases() -> Vec<Bad> {
             &["case.toml", "time.output_times"],
         ),
         Bad::case(
+            "several output times after the end: one message for the key",
+            |c| c.replace("end = 0.01", "end = 0.01\noutput_times = [0.005, 0.5, 0.6]"),
+            &[
+                "case.toml",
+                "time.output_times",
+                "outside it: 0.5, 0.6 (2 of 3;",
+            ],
+        ),
+        Bad::case(
             "unknown leak-off model",
             |c| c + "[leakoff]\nmodel = \"carterr\"\n",
             &["case.toml", "carterr"],

@@ -1079,15 +1079,7 @@ impl Case {
         if let Some(v) = t.error_tolerance {
             c.range("time.error_tolerance", v, 0.0, 1.0, false);
         }
-        for &ot in &t.output_times {
-            if !(ot > t.start && ot <= t.end * (1.0 + 1e-12)) {
-                c.fail(
-                    "time.output_times",
-                    ot,
-                    "every output time must be in (time.start, time.end]",
-                );
-            }
-        }
+        times_in_run(&mut c, "time.output_times", &t.output_times, t.start, t.end);
         if let Some(n) = self.solver.max_newton_iterations {
             c.range("solver.max_newton_iterations", n as f64, 1.0, 200.0, true);
         }
@@ -1184,15 +1176,7 @@ impl Case {
                     v.solution
                 ));
             }
-            for &vt in &v.times {
-                if !(vt > t.start && vt <= t.end * (1.0 + 1e-12)) {
-                    c.fail(
-                        "verify.times",
-                        vt,
-                        "every time must be in (time.start, time.end]",
-                    );
-                }
-            }
+            times_in_run(&mut c, "verify.times", &v.times, t.start, t.end);
         }
         if c.errors.is_empty() {
             Ok(())
@@ -1235,6 +1219,24 @@ type PoroKeys<'a> = (
     Option<f64>,
     Option<f64>,
 );
+
+/// Every time of the list `key` inside the run, (start, end]: one message for the key naming
+/// the times outside it (a shortened run would otherwise print one line per output time).
+fn times_in_run(c: &mut Checker, key: &str, times: &[f64], start: f64, end: f64) {
+    let outside: Vec<String> = times
+        .iter()
+        .filter(|&&v| !(v > start && v <= end * (1.0 + 1e-12)))
+        .map(|v| v.to_string())
+        .collect();
+    if !outside.is_empty() {
+        c.errors.push(format!(
+            "{key}: every time must be in the run, (time.start, time.end] = ({start}, {end}] s; outside it: {} ({} of {}; a shortened run needs its own list)",
+            outside.join(", "),
+            outside.len(),
+            times.len()
+        ));
+    }
+}
 
 #[derive(Default)]
 struct Checker {
