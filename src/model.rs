@@ -972,6 +972,7 @@ impl Model {
             terms.push(Box::new(FracturePressure {
                 geo: geo.clone(),
                 perforated: perforated.clone(),
+                floor: case.fluid.cavitation_pressure.unwrap_or(f64::NEG_INFINITY),
             }));
             terms.push(Box::new(st.clone()));
             terms.push(Box::new(FractureFlow {

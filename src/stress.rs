@@ -169,6 +169,17 @@ pub fn scenes() -> Vec<Scene> {
             sets(&["fluid.viscosity=1e-4", "time.error_tolerance=1e-3"]),
         ),
         s(
+            "cavitation-m-2.5",
+            "M case at S = 2.5 MPa, steps <= 0.01 s: the tip suction puts the fluid in tension; load limited at fluid.cavitation_pressure = 0 (without it: stops at 8.86 s)",
+            M,
+            sets(&[
+                "stress.shmin_compressive=2.5e6",
+                "stress.shmax_compressive=2.5e6",
+                "time.dt_max=0.01",
+                "fluid.cavitation_pressure=0",
+            ]),
+        ),
+        s(
             "visc-1",
             "viscosity 1 Pa s (gel)",
             M,

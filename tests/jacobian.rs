@@ -296,6 +296,67 @@ fn viscous_cohesive_term_matches_finite_differences() {
     check_with(2, &["mesh.refine=2", "cohesive.viscosity=0.1"]);
 }
 
+/// The fracture pressure with a cavitation pressure (`fluid.cavitation_pressure`) in the middle
+/// of the state's pressures (4.5–5.5 MPa): the load is the floor's, with no dependence on p_f,
+/// where the interpolated pressure is below it, p_f's above.
+#[test]
+fn cavitation_floor_matches_finite_differences() {
+    let sets = ["mesh.refine=2", "fluid.cavitation_pressure=5e6"];
+    let m = model(2, "", &sets);
+    let (x, _) = rich_state(&m);
+    let p = &x[2 * m.dofs.n_nodes..2 * m.dofs.n_nodes + m.dofs.n_pnodes];
+    let below = p.iter().filter(|&&v| v < 5e6).count();
+    assert!(
+        below > 0 && below < p.len(),
+        "{below} of {} pressure nodes below the floor",
+        p.len()
+    );
+    check_model(2, &m);
+    // with every pressure below a 6 MPa floor, the load is that of a uniform 6 MPa without it
+    let floored = model(2, "", &["mesh.refine=2", "fluid.cavitation_pressure=6e6"]);
+    let plain = model(2, "", &["mesh.refine=2"]);
+    let (x, mut hist) = rich_state(&floored);
+    hist.wet = vec![true; hist.wet.len()];
+    let mut x6 = x.clone();
+    let base = 2 * plain.dofs.n_nodes;
+    x6[base..base + plain.dofs.n_pnodes].fill(6e6);
+    let load = |m: &Model, x: &[f64]| {
+        let ctx = Ctx {
+            x,
+            x_old: &m.x0,
+            t: 1.0,
+            dt: 0.1,
+            hist: &hist,
+            wet: &m.hydraulic,
+            pnode_wet: &m.pnode_hydraulic,
+            t_wet: &hist.t_wet,
+            dry_scale: m.scales.q / m.scales.p,
+            secant: false,
+        };
+        let term = m
+            .terms
+            .iter()
+            .find(|t| t.name() == "fracture_pressure")
+            .unwrap();
+        let mut out = Vec::new();
+        let mut vars = Vec::new();
+        for e in 0..term.num_elements() {
+            vars.clear();
+            term.element_vars(e, &mut vars);
+            let mut r = vec![0.0; vars.len()];
+            term.evaluate(e, &ctx, &vars, &mut r, None);
+            out.extend(r);
+        }
+        out
+    };
+    let (a, b) = (load(&floored, &x), load(&plain, &x6));
+    let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    assert!(scale > 0.0);
+    for (i, (u, v)) in a.iter().zip(&b).enumerate() {
+        assert!((u - v).abs() <= 1e-12 * scale, "entry {i}: {u} against {v}");
+    }
+}
+
 /// The cohesive term with Coulomb friction and residual cohesion on the broken points in
 /// contact (stick and slip both occur on this state).
 #[test]

@@ -287,6 +287,10 @@ pub struct Fluid {
     pub density: f64,
     /// Bulk modulus K_l (Pa) of the pore fluid, for a Biot modulus derived from the porosity.
     pub bulk_modulus: Option<f64>,
+    /// Cavitation pressure p_cav (Pa, absolute): the fracture fluid pushes on the crack faces
+    /// with max(p_f, p_cav), so fluid in tension (the suction at a viscous tip) does not pull
+    /// the faces together. None (the default): no limit.
+    pub cavitation_pressure: Option<f64>,
 }
 fn d_visc() -> f64 {
     1e-3
@@ -298,6 +302,7 @@ impl Default for Fluid {
             compressibility: 0.0,
             density: d_density_fluid(),
             bulk_modulus: None,
+            cavitation_pressure: None,
         }
     }
 }
@@ -954,6 +959,9 @@ impl Case {
         c.finite("stress.shmax_azimuth_deg", self.stress.shmax_azimuth_deg);
         c.pos("fluid.viscosity", self.fluid.viscosity);
         c.nonneg("fluid.compressibility", self.fluid.compressibility);
+        if let Some(v) = self.fluid.cavitation_pressure {
+            c.finite("fluid.cavitation_pressure", v);
+        }
         c.pos("fluid.density", self.fluid.density);
         if let Some(inj) = &self.injection {
             c.nonneg("injection.rate", inj.rate);

@@ -25,6 +25,8 @@ pub struct FracturePressure {
     pub geo: Arc<InterfaceGeometry>,
     /// Elements with ω = 1 whatever their damage (opened by the perforation).
     pub perforated: Arc<Vec<bool>>,
+    /// The load is max(p_f, floor) (`fluid.cavitation_pressure`; −∞: none).
+    pub floor: f64,
 }
 
 /// Wetted part `[lo, hi]` of element `e` in ξ ∈ [−1, 1] (empty when `lo ≥ hi`): nothing off
@@ -65,13 +67,13 @@ impl Term for FracturePressure {
         }
         let base = 2 * self.geo.n_nodes;
         let p = [ctx.x[base + g.pnodes[0]], ctx.x[base + g.pnodes[1]]];
-        pressure_on_faces(g, [lo, hi], p, r, k);
+        pressure_on_faces(g, [lo, hi], p, self.floor, r, k);
     }
 }
 
-/// The load of a fluid pressure, P1 between the end values `p`, on both faces of element `g`
-/// over its part `[lo, hi]` (ξ ∈ [−1, 1]): `−∫ p N_i n` on the plus face, `+∫` on the minus
-/// face, in the local layout of [`InterfaceGeometry::vars`] with the two pressures last (the
+/// The load of a fluid pressure, P1 between the end values `p` and not below `floor` (a
+/// cavitation pressure; −∞ for none), on both faces of element `g` over its part `[lo, hi]`
+/// (ξ ∈ [−1, 1]): `−∫ max(p, floor) N_i n` on the plus face, `+∫` on the minus face, in the local layout of [`InterfaceGeometry::vars`] with the two pressures last (the
 /// columns of `k`). Three Gauss points on the part: exact for P1 pressure × P2 shape on a
 /// straight element. Shared by the fracture pressure and the pore pressure on dry faces
 /// ([`super::pore_faces`]).
@@ -79,6 +81,7 @@ pub(crate) fn pressure_on_faces(
     g: &IfaceGeom,
     [lo, hi]: [f64; 2],
     p: [f64; 2],
+    floor: f64,
     r: &mut [f64],
     mut k: Option<&mut [f64]>,
 ) {
@@ -94,6 +97,8 @@ pub(crate) fn pressure_on_faces(
         let (nv, _) = line_shape(order, xi);
         let np = [0.5 * (1.0 - xi), 0.5 * (1.0 + xi)];
         let pv = np[0] * p[0] + np[1] * p[1];
+        // below the floor the load is the floor's, independent of p
+        let (pv, on) = if pv < floor { (floor, 0.0) } else { (pv, 1.0) };
         let w = wg * jac;
         for q in 0..npt {
             let (ip, im) = (2 * q, 2 * npt + 2 * q);
@@ -102,8 +107,8 @@ pub(crate) fn pressure_on_faces(
                 r[im + a] += w * nv[q] * pv * n[a];
                 if let Some(k) = k.as_deref_mut() {
                     for (col, s) in [(pa, np[0]), (pb, np[1])] {
-                        k[(ip + a) * m + col] -= w * nv[q] * s * n[a];
-                        k[(im + a) * m + col] += w * nv[q] * s * n[a];
+                        k[(ip + a) * m + col] -= on * w * nv[q] * s * n[a];
+                        k[(im + a) * m + col] += on * w * nv[q] * s * n[a];
                     }
                 }
             }
