@@ -15,6 +15,12 @@
 //! wet elements it equals the Simpson rule of the other interface terms). The wet part is held
 //! fixed while the Jacobian is formed (its dependence on u is a moving integration limit, left
 //! to the Newton iteration).
+//!
+//! With `fluid.cavitation_pressure` the load is max(p, p_cav) at each Gauss point: fluid in
+//! tension (the suction of a viscous tip, resolved on a fine path) does not pull the faces
+//! shut, which left the front point of a fine-path M-vertex run without a consistent wet or
+//! dry state (docs/stability.md "What fails today"). Only the load is limited: the fluid in
+//! tension still fills and conducts, so this is not a dry lag.
 
 use std::sync::Arc;
 
@@ -73,8 +79,9 @@ impl Term for FracturePressure {
 
 /// The load of a fluid pressure, P1 between the end values `p` and not below `floor` (a
 /// cavitation pressure; −∞ for none), on both faces of element `g` over its part `[lo, hi]`
-/// (ξ ∈ [−1, 1]): `−∫ max(p, floor) N_i n` on the plus face, `+∫` on the minus face, in the local layout of [`InterfaceGeometry::vars`] with the two pressures last (the
-/// columns of `k`). Three Gauss points on the part: exact for P1 pressure × P2 shape on a
+/// (ξ ∈ [−1, 1]): `−∫ max(p, floor) N_i n` on the plus face, `+∫` on the minus face, in the
+/// local layout of [`InterfaceGeometry::vars`] with the two pressures last (the columns of
+/// `k`). Three Gauss points on the part: exact for P1 pressure × P2 shape on a
 /// straight element. Shared by the fracture pressure and the pore pressure on dry faces
 /// ([`super::pore_faces`]).
 pub(crate) fn pressure_on_faces(
