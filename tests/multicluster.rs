@@ -330,21 +330,14 @@ fn free_paths_deflect_more_at_low_stress_difference() {
     );
 }
 
-/// Metrics of coalesced fractures (docs/study.md: at 5 m spacing on free paths the middle and
-/// the right fracture join): each cluster's length is its part of the merged network, the
-/// elements nearest to it along the network, so the clusters' lengths add up to the broken
-/// network instead of crediting the merged part to every cluster it reaches. No solve: on the
-/// coarse free-path mesh (every edge of the zone an interface) a broken path is laid along the
-/// shortest chain of interfaces from the middle cluster to the right one, on top of the
-/// notches. Counted whole per cluster, the middle and the right one would each get all of it.
-#[test]
-fn coalesced_fractures_share_their_network_length() {
+/// The model of the coarse free-path scene and the shortest chain of interface elements from
+/// the right cluster's injection node to the middle one's (ordered from the right cluster).
+fn middle_to_right_path() -> (monofrac::model::Model, Vec<usize>) {
     let case = common::case(
         "multicluster_free",
         &["mesh.file=\"../meshes/multicluster_free_coarse.msh\""],
     );
     let model = monofrac::model::Model::new(case).unwrap();
-    let mut h = model.hist0.clone();
     let (a, b) = (model.clusters[1].pnode, model.clusters[2].pnode);
     let (dist, prev) = monofrac::model::network_distances(&model.padj, &model.geo, &[a], |_| true);
     assert!(dist[b].is_finite());
@@ -356,6 +349,20 @@ fn coalesced_fractures_share_their_network_length() {
         path.push(e);
         v = u;
     }
+    (model, path)
+}
+
+/// Metrics of coalesced fractures (docs/study.md: at 5 m spacing on free paths the middle and
+/// the right fracture join): each cluster's length is its part of the merged network, the
+/// elements nearest to it along the network, so the clusters' lengths add up to the broken
+/// network instead of crediting the merged part to every cluster it reaches. No solve: on the
+/// coarse free-path mesh (every edge of the zone an interface) a broken path is laid along the
+/// shortest chain of interfaces from the middle cluster to the right one, on top of the
+/// notches. Counted whole per cluster, the middle and the right one would each get all of it.
+#[test]
+fn coalesced_fractures_share_their_network_length() {
+    let (model, path) = middle_to_right_path();
+    let mut h = model.hist0.clone();
     for &e in &path {
         for k in 0..model.geo.elems[e].npt {
             h.damage[e][k] = 1.0;
@@ -386,25 +393,11 @@ fn coalesced_fractures_share_their_network_length() {
 /// edges, so the stub's end was the right cluster's fluid while its length was the middle's).
 #[test]
 fn a_clusters_volume_is_counted_over_its_own_network() {
-    let case = common::case(
-        "multicluster_free",
-        &["mesh.file=\"../meshes/multicluster_free_coarse.msh\""],
-    );
-    let model = monofrac::model::Model::new(case).unwrap();
+    let (model, path) = middle_to_right_path();
     let mut h = model.hist0.clone();
     let mut x = model.x0.clone();
-    let (a, b) = (model.clusters[1].pnode, model.clusters[2].pnode);
-    let (dist, prev) = monofrac::model::network_distances(&model.padj, &model.geo, &[a], |_| true);
-    assert!(dist[b].is_finite());
-    let mut v = b;
-    let mut path = Vec::new();
-    while v != a {
-        let u = prev[v];
-        let &(_, e) = model.padj[v].iter().find(|&&(w, _)| w == u).unwrap();
-        path.push(e);
-        v = u;
-    }
-    // `path` runs from b to a; the stub leaves out the two elements at b
+    // `path` runs from the right cluster to the middle one; the stub leaves out the two
+    // elements at the right one
     assert!(path.len() >= 6, "path of {} elements", path.len());
     let stub = &path[2..];
     let w = 1e-3;
