@@ -180,9 +180,30 @@ fn model_without_injection(order: usize, sets: &[&str]) -> Model {
     Model::new(case).expect("model")
 }
 
+/// The context of the checks: the step (0.9, 1] s from the model's initial state, every
+/// interface connected to the injection point.
+fn step_ctx<'a>(
+    m: &'a Model,
+    x: &'a [f64],
+    hist: &'a monofrac::terms::History,
+    t_wet: &'a [f64],
+) -> Ctx<'a> {
+    Ctx {
+        x,
+        x_old: &m.x0,
+        t: 1.0,
+        dt: 0.1,
+        hist,
+        wet: &m.hydraulic,
+        pnode_wet: &m.pnode_hydraulic,
+        t_wet,
+        dry_scale: m.scales.q / m.scales.p,
+        secant: false,
+    }
+}
+
 fn check_model(order: usize, m: &Model) {
     let (x, hist) = rich_state(m);
-    let x_old = m.x0.clone();
     let t_wet: Vec<f64> = hist
         .t_wet
         .iter()
@@ -191,18 +212,7 @@ fn check_model(order: usize, m: &Model) {
     let mut hist = hist;
     hist.wet = vec![true; hist.wet.len()];
     hist.t_wet = t_wet.clone();
-    let ctx = Ctx {
-        x: &x,
-        x_old: &x_old,
-        t: 1.0,
-        dt: 0.1,
-        hist: &hist,
-        wet: &m.hydraulic,
-        pnode_wet: &m.pnode_hydraulic,
-        t_wet: &t_wet,
-        dry_scale: m.scales.q / m.scales.p,
-        secant: false,
-    };
+    let ctx = step_ctx(m, &x, &hist, &t_wet);
     let scales = m.var_scales();
     // Make sure the state really visits the branches it is meant to.
     let law = m.law.unwrap();
@@ -321,18 +331,7 @@ fn cavitation_floor_matches_finite_differences() {
     let base = 2 * plain.dofs.n_nodes;
     x6[base..base + plain.dofs.n_pnodes].fill(6e6);
     let load = |m: &Model, x: &[f64]| {
-        let ctx = Ctx {
-            x,
-            x_old: &m.x0,
-            t: 1.0,
-            dt: 0.1,
-            hist: &hist,
-            wet: &m.hydraulic,
-            pnode_wet: &m.pnode_hydraulic,
-            t_wet: &hist.t_wet,
-            dry_scale: m.scales.q / m.scales.p,
-            secant: false,
-        };
+        let ctx = step_ctx(m, x, &hist, &hist.t_wet);
         let term = m
             .terms
             .iter()
