@@ -330,6 +330,74 @@ fn free_paths_deflect_more_at_low_stress_difference() {
     );
 }
 
+/// The paper's rate and viscosity trends on free paths (docs/study.md "Free-path studies"):
+/// `cases/multicluster_free.toml` on its coarse mesh (h = 2 m), 30 s, on-demand insertion, four
+/// runs two at a time: 3 and 9 m³/min at 1 mPa·s, and 1 and 100 mPa·s at the baseline's
+/// 6 m³/min. Measured (2026-12-24): max aperture 3.13 → 6.05 mm and network 26.4 → 74.8 m from
+/// 3 to 9 m³/min; leaked 7.8 → 0.27 % of the pumped volume from 1 to 100 mPa·s.
+/// Asserted, from the scalings of a plane-strain fracture at a fixed time: tripling the rate
+/// multiplies the opening by 3^(1/3) = 1.44 (toughness-dominated) to 3^(1/2) = 1.73 (viscosity-
+/// or leak-off-dominated) and the length by 3^(1/2) = 1.73 to 3; the asserted ratios, 1.3 for the
+/// max aperture and 1.45 for the network, take off the quantization of one 2 m element per
+/// wing of a ~25 m network (8 % each end) from the smallest. Leak-off through the matrix's
+/// diffusion layer goes as √(k/μ) Δp: a hundredfold viscosity leaks about a tenth; asserted a
+/// fifth (as on the lines, `viscous_fluid_leaks_less_into_the_matrix`). Balance to 1e-8 in all.
+#[test]
+fn free_paths_follow_the_rate_and_viscosity_trends() {
+    let go = |sets: [&str; 2]| {
+        let tag = sets[1].replace(['.', '='], "-");
+        let r = run_free(
+            &format!("trend-{tag}"),
+            &[
+                "mesh.insertion=\"on_demand\"",
+                "time.end=30",
+                "time.output_times=[30.0]",
+                sets[0],
+                sets[1],
+            ],
+        );
+        let s = &r.summary;
+        assert!(
+            s.mass_balance_error < 1e-8,
+            "{tag}: {}",
+            s.mass_balance_error
+        );
+        (
+            s.final_metrics.max_aperture_m,
+            s.network.network_length_m,
+            s.coupled_leakoff_m3 / s.injected_volume_m3,
+        )
+    };
+    let base = "fluid.viscosity=0.001";
+    let ((lo, hi), (thin, thick)) = std::thread::scope(|s| {
+        let a = s.spawn(|| go([base, "wellbore.total_rate=0.05"]));
+        let b = s.spawn(|| go([base, "wellbore.total_rate=0.15"]));
+        let rate = (a.join().unwrap(), b.join().unwrap());
+        let c = s.spawn(|| go(["wellbore.total_rate=0.1", base]));
+        let d = s.spawn(|| go(["wellbore.total_rate=0.1", "fluid.viscosity=0.1"]));
+        (rate, (c.join().unwrap(), d.join().unwrap()))
+    });
+    assert!(
+        hi.0 > 1.3 * lo.0,
+        "max aperture {:.3} mm at 3 m³/min, {:.3} mm at 9",
+        lo.0 * 1e3,
+        hi.0 * 1e3
+    );
+    assert!(
+        hi.1 > 1.45 * lo.1,
+        "network {:.1} m at 3 m³/min, {:.1} m at 9",
+        lo.1,
+        hi.1
+    );
+    assert!(thin.2 > 0.0, "no leak-off at 1 mPa·s");
+    assert!(
+        thick.2 < 0.2 * thin.2,
+        "leaked fraction {:.4} at 1 mPa·s, {:.4} at 100 mPa·s",
+        thin.2,
+        thick.2
+    );
+}
+
 /// The model of the coarse free-path scene and the shortest chain of interface elements from
 /// the right cluster's injection node to the middle one's (ordered from the right cluster).
 fn middle_to_right_path() -> (monofrac::model::Model, Vec<usize>) {
