@@ -34,7 +34,7 @@ use crate::terms::{
     stress_div::StressDivergence,
     traction::BoundaryTraction,
     wellbore::Wellbore,
-    History, InterfaceGeometry, Term,
+    Cavitation, History, InterfaceGeometry, Term,
 };
 
 /// A setup error (the mesh and the case disagree), one line naming the file and key.
@@ -186,6 +186,11 @@ impl Model {
         self.law.map_or(f64::INFINITY, |l| {
             l.process_zone_length(self.e_prime) / self.h_frac
         })
+    }
+
+    /// The cavitation limit of the fracture fluid (`fluid.cavitation_pressure`), if any.
+    pub fn cavitation(&self) -> Option<Cavitation> {
+        self.storage.as_ref().and_then(|s| s.cavitation)
     }
 
     /// Fraction of each fracture in the modelled domain (`injection.share`, `wellbore.share`).
@@ -963,22 +968,28 @@ impl Model {
         let mut wellbore = None;
         if has_pf {
             let p_ref: Vec<f64> = (0..n_pnodes).map(|i| x0[2 * n_nodes + i]).collect();
+            let cavitation = case.fluid.cavitation_pressure.map(|pc| Cavitation {
+                pressure: pc,
+                modulus: Cavitation::MODULUS,
+            });
             let st = FractureStorage {
                 geo: geo.clone(),
                 compressibility: case.fluid.compressibility,
                 p_ref,
+                cavitation,
             };
             let w_res = case.fracture.residual_aperture.unwrap_or(1e-6);
             terms.push(Box::new(FracturePressure {
                 geo: geo.clone(),
                 perforated: perforated.clone(),
-                floor: case.fluid.cavitation_pressure.unwrap_or(f64::NEG_INFINITY),
+                cavitation,
             }));
             terms.push(Box::new(st.clone()));
             terms.push(Box::new(FractureFlow {
                 geo: geo.clone(),
                 viscosity: case.fluid.viscosity,
                 residual_aperture: w_res,
+                cavitation,
             }));
             let pf_vars: Vec<usize> = clusters.iter().map(|c| c.var).collect();
             if let Some(inj) = &case.injection {
@@ -1116,6 +1127,7 @@ impl Model {
                     pnodes,
                     exchange,
                     layer,
+                    cavitation: st.cavitation,
                 });
                 terms.push(Box::new(cl.clone()));
                 coupled = Some(cl);

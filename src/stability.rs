@@ -59,6 +59,9 @@ pub struct StabilityProbe {
     pf_adj: Vec<Vec<usize>>,
     pf_var: Vec<usize>,
     inj_pnode: Option<usize>,
+    /// The cavitation limit: the check looks at the fluid's pressure (p_c in a cavity), not at
+    /// the fill variable a cavity's unknown becomes.
+    cavitation: Option<crate::terms::Cavitation>,
     /// Largest |p_f| and |p_m| seen so far: the pressure scale of the run, for the round-off
     /// floor (a fully drained matrix has p_m ≈ 0 and only round-off left).
     pf_scale: f64,
@@ -138,6 +141,7 @@ impl StabilityProbe {
                 .collect(),
             pf_var,
             inj_pnode,
+            cavitation: m.cavitation(),
             pf_scale: 0.0,
             pm_scale: 0.0,
             has_fractures: !m.geo.elems.is_empty(),
@@ -167,7 +171,8 @@ impl StabilityProbe {
 
     fn pf_extrema(&mut self, x: &[f64], t_wet: &[f64]) -> usize {
         let wet = |k: usize| t_wet.get(k).is_some_and(|t| t.is_finite());
-        let p = |k: usize| x[self.pf_var[k]];
+        let cav = self.cavitation;
+        let p = |k: usize| crate::terms::effective_pressure(cav.as_ref(), x[self.pf_var[k]]).0;
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for k in (0..self.pf_var.len()).filter(|&k| wet(k)) {
             lo = lo.min(p(k));

@@ -170,12 +170,22 @@ pub fn scenes() -> Vec<Scene> {
         ),
         s(
             "cavitation-m-2.5",
-            "M case at S = 2.5 MPa, steps <= 0.01 s: the tip suction puts the fluid in tension; load limited at fluid.cavitation_pressure = 0 (without it: stops at 8.86 s)",
+            "M case at S = 2.5 MPa, steps <= 0.01 s: the tip suction would put the fluid in tension; fluid.cavitation_pressure = 0 leaves a cavity (fluid lag) instead (without it: stops at 8.86 s)",
             M,
             sets(&[
                 "stress.shmin_compressive=2.5e6",
                 "stress.shmax_compressive=2.5e6",
                 "time.dt_max=0.01",
+                "fluid.cavitation_pressure=0",
+            ]),
+        ),
+        s(
+            "cavitation-m-1",
+            "M case at S = 1 MPa (t_om = 136 s): a fluid lag of a quarter of the length behind the tip, at fluid.cavitation_pressure = 0 (without it: stops at 0.87 s)",
+            M,
+            sets(&[
+                "stress.shmin_compressive=1e6",
+                "stress.shmax_compressive=1e6",
                 "fluid.cavitation_pressure=0",
             ]),
         ),

@@ -436,6 +436,16 @@ fn cases() -> Vec<Bad> {
             ],
         ),
         Bad::case(
+            "cavitation with Carter leak-off",
+            |c| {
+                c.replace(
+                    "viscosity = 1e-3",
+                    "viscosity = 1e-3\ncavitation_pressure = 0",
+                ) + "[leakoff]\nmodel = \"carter\"\ncarter_coefficient = 1e-5\n"
+            },
+            &["case.toml", "fluid.cavitation_pressure", "carter"],
+        ),
+        Bad::case(
             "unknown leak-off model",
             |c| c + "[leakoff]\nmodel = \"carterr\"\n",
             &["case.toml", "carterr"],

@@ -203,6 +203,11 @@ fn step_ctx<'a>(
 }
 
 fn check_model(order: usize, m: &Model) {
+    check_model_tol(order, m, 1e-6);
+}
+
+/// [`check_model`] with the largest FD error allowed, relative to each row's largest entry.
+fn check_model_tol(order: usize, m: &Model, tol: f64) {
     let (x, hist) = rich_state(m);
     let t_wet: Vec<f64> = hist
         .t_wet
@@ -257,7 +262,7 @@ fn check_model(order: usize, m: &Model) {
         let err = fd_jacobian_error(term.as_ref(), &ctx, &elems, &scales);
         println!("order {order}: {:<20} max FD error {err:.2e}", term.name());
         assert!(
-            err < 1e-6,
+            err < tol,
             "{}: Jacobian differs from finite differences by {err:.3e}",
             term.name()
         );
@@ -306,37 +311,75 @@ fn viscous_cohesive_term_matches_finite_differences() {
     check_with(2, &["mesh.refine=2", "cohesive.viscosity=0.1"]);
 }
 
-/// The fracture pressure with a cavitation pressure (`fluid.cavitation_pressure`) in the middle
-/// of the state's pressures (4.5–5.5 MPa): the load is the floor's, with no dependence on p_f,
-/// where the interpolated pressure is below it, p_f's above.
+/// The cavitation limit (`fluid.cavitation_pressure`, the fill model of `terms::Cavitation`)
+/// with p_c in the middle of the state's pressures (4–6 MPa), so nodes lie on both sides: the
+/// fracture pressure, storage (fill fraction θ), cubic-law flow and the coupled exchange with
+/// the matrix (all driven by the effective pressure p_e) against finite differences, on a
+/// scene without and one with a poroelastic matrix. Then the two limits the model is built on:
+/// with every node below a 6 MPa p_c, the load is that of the uniform p_e = p_c + ε (p − p_c)
+/// without the limit, and each element's stored fluid is θ times its volume.
 #[test]
-fn cavitation_floor_matches_finite_differences() {
-    let sets = ["mesh.refine=2", "fluid.cavitation_pressure=5e6"];
+fn cavitation_terms_match_finite_differences() {
+    let sets = [
+        "mesh.refine=2",
+        "fluid.cavitation_pressure=5e6",
+        "leakoff.model=none",
+    ];
     let m = model(2, "", &sets);
     let (x, _) = rich_state(&m);
     let p = &x[2 * m.dofs.n_nodes..2 * m.dofs.n_nodes + m.dofs.n_pnodes];
     let below = p.iter().filter(|&&v| v < 5e6).count();
     assert!(
         below > 0 && below < p.len(),
-        "{below} of {} pressure nodes below the floor",
+        "{below} of {} pressure nodes below p_c",
         p.len()
     );
-    check_model(2, &m);
-    // with every pressure below a 6 MPa floor, the load is that of a uniform 6 MPa without it
-    let floored = model(2, "", &["mesh.refine=2", "fluid.cavitation_pressure=6e6"]);
-    let plain = model(2, "", &["mesh.refine=2"]);
-    let (x, mut hist) = rich_state(&floored);
+    // Rows whose every Gauss point lies in a cavity have p-derivatives ε times the full ones,
+    // while the residual keeps the size of p_c's load: the central difference's round-off,
+    // 1e-16 |r| / (ε h) relative, h = 1e-6 of the pressure scale, is ~1e-10 / ε of such a row
+    // (1.6e-6 measured at ε = 1e-4). So 1e-5 here; a missing ε or θ factor is an O(1) error.
+    let tol = 1e-5;
+    check_model_tol(2, &m, tol);
+    let mp = model(
+        2,
+        "",
+        &[
+            "mesh.refine=1",
+            "fluid.cavitation_pressure=5e6",
+            "rock.permeability=1e-15",
+            "rock.biot_coefficient=0.8",
+            "rock.biot_modulus=1e10",
+            "pore_pressure.initial=3e6",
+            "leakoff.model=coupled",
+            "leakoff.exchange_law=constant",
+        ],
+    );
+    assert!(mp.coupled.is_some());
+    check_model_tol(2, &mp, tol);
+    // with every pressure below a 6 MPa p_c, the load is that of p_e without the limit
+    let limited = model(
+        2,
+        "",
+        &[
+            "mesh.refine=2",
+            "fluid.cavitation_pressure=6e6",
+            "leakoff.model=none",
+        ],
+    );
+    let plain = model(2, "", &["mesh.refine=2", "leakoff.model=none"]);
+    let (x, mut hist) = rich_state(&limited);
     hist.wet = vec![true; hist.wet.len()];
-    let mut x6 = x.clone();
     let base = 2 * plain.dofs.n_nodes;
-    x6[base..base + plain.dofs.n_pnodes].fill(6e6);
-    let load = |m: &Model, x: &[f64]| {
+    let np = plain.dofs.n_pnodes;
+    assert!(x[base..base + np].iter().all(|&v| v < 6e6));
+    let eps = monofrac::terms::Cavitation::SLOPE;
+    let mut xe = x.clone();
+    for v in &mut xe[base..base + np] {
+        *v = 6e6 + eps * (*v - 6e6);
+    }
+    let residual = |m: &Model, x: &[f64], name: &str| {
         let ctx = step_ctx(m, x, &hist, &hist.t_wet);
-        let term = m
-            .terms
-            .iter()
-            .find(|t| t.name() == "fracture_pressure")
-            .unwrap();
+        let term = m.terms.iter().find(|t| t.name() == name).unwrap();
         let mut out = Vec::new();
         let mut vars = Vec::new();
         for e in 0..term.num_elements() {
@@ -348,12 +391,50 @@ fn cavitation_floor_matches_finite_differences() {
         }
         out
     };
-    let (a, b) = (load(&floored, &x), load(&plain, &x6));
+    let (a, b) = (
+        residual(&limited, &x, "fracture_pressure"),
+        residual(&plain, &xe, "fracture_pressure"),
+    );
     let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
     assert!(scale > 0.0);
     for (i, (u, v)) in a.iter().zip(&b).enumerate() {
-        assert!((u - v).abs() <= 1e-12 * scale, "entry {i}: {u} against {v}");
+        assert!(
+            (u - v).abs() <= 1e-12 * scale,
+            "load entry {i}: {u} against {v}"
+        );
     }
+    // stored fluid: θ V per element end, θ = 1 + (p − p_c)/β (the state's 4.5–5.5 MPa mapped
+    // into the cavity branch, θ from 0 to 1)
+    let beta = monofrac::terms::Cavitation::MODULUS;
+    let mut x = x;
+    for v in &mut x[base..base + np] {
+        *v = 6e6 - beta * (5.5e6 - *v) / 1e6;
+    }
+    let (st, st0) = (
+        limited.storage.as_ref().unwrap(),
+        plain.storage.as_ref().unwrap(),
+    );
+    let mut checked = 0;
+    for e in 0..limited.geo.elems.len() {
+        let (mc, mv) = (st.content(e, &x), st0.content(e, &x));
+        for i in 0..2 {
+            let pn = limited.geo.elems[e].pnodes[i];
+            let theta = 1.0 + (x[base + pn] - 6e6) / beta;
+            // the plain model's density at p differs from the limited one's at p_e: compare
+            // volumes (compressibility × pressure change ≤ 1e-3 here)
+            let rho = 1.0 + 4.5e-10 * (x[base + pn] - st0.p_ref[pn]);
+            let rho_e = 1.0 + 4.5e-10 * (6e6 + eps * (x[base + pn] - 6e6) - st.p_ref[pn]);
+            let v = mv[i] / rho;
+            assert!(
+                (mc[i] - theta * rho_e * v).abs() <= 1e-12 * v.abs().max(1e-30),
+                "element {e} end {i}: stored {} against θ V ρ = {}",
+                mc[i],
+                theta * rho_e * v
+            );
+            checked += usize::from(v > 0.0);
+        }
+    }
+    assert!(checked > 0);
 }
 
 /// The cohesive term with Coulomb friction and residual cohesion on the broken points in

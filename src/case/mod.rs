@@ -287,9 +287,10 @@ pub struct Fluid {
     pub density: f64,
     /// Bulk modulus K_l (Pa) of the pore fluid, for a Biot modulus derived from the porosity.
     pub bulk_modulus: Option<f64>,
-    /// Cavitation pressure p_cav (Pa, absolute): the fracture fluid pushes on the crack faces
-    /// with max(p_f, p_cav), so fluid in tension (the suction at a viscous tip) does not pull
-    /// the faces together. None (the default): no limit.
+    /// Cavitation pressure p_cav (Pa, absolute): the fracture fluid cannot go below it; where
+    /// it would, the fracture holds a cavity (a fluid lag behind the tip) at p_cav that fills
+    /// only from the fluid reaching it ([`crate::terms::Cavitation`]). None (the default): no
+    /// limit.
     pub cavitation_pressure: Option<f64>,
 }
 fn d_visc() -> f64 {
@@ -1039,6 +1040,9 @@ impl Case {
                 self.leakoff.carter_coefficient,
                 "must be > 0 with leakoff.model = \"carter\"",
             );
+        }
+        if self.leakoff.model == LeakoffModel::Carter && self.fluid.cavitation_pressure.is_some() {
+            c.errors.push("fluid.cavitation_pressure with leakoff.model = \"carter\" is not supported: Carter's law would leak from a fluid lag the fluid has not reached (use \"coupled\" or \"none\")".into());
         }
         if self.leakoff.model == LeakoffModel::Coupled && self.rock.permeability.is_none() {
             c.errors.push("leakoff.model = \"coupled\" needs matrix flow: set rock.permeability (m²), or use \"carter\" or \"none\"".into());

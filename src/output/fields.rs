@@ -211,6 +211,9 @@ impl FieldWriter {
                 CellKind::Line
             };
             let has_p = m.dofs.n_pnodes > 0;
+            // with a cavitation limit: the fluid's pressure (p_c in a cavity) and the fill
+            let cav = m.cavitation();
+            let mut fill = Vec::new();
             for (e, g) in geo.elems.iter().enumerate() {
                 let first = pts.len();
                 for k in 0..g.npt {
@@ -218,7 +221,9 @@ impl FieldWriter {
                     let j = geo.jump(e, k, x);
                     ap.push(j[1].max(0.0));
                     slip.push(j[0] - g.delta_init[k][0]);
-                    pf.push(if has_p { geo.pressure(e, k, x) } else { 0.0 });
+                    let raw = if has_p { geo.pressure(e, k, x) } else { 0.0 };
+                    pf.push(crate::terms::effective_pressure(cav.as_ref(), raw).0);
+                    fill.push(crate::terms::fill_fraction(cav.as_ref(), raw).0);
                     dmg.push(sim.hist.damage[e][k]);
                 }
                 lines.push((lkind, (first..first + g.npt).collect()));
@@ -229,7 +234,7 @@ impl FieldWriter {
                 points: &pts,
                 cells: &lines,
             };
-            let frac_points = [
+            let mut frac_points = vec![
                 Field {
                     name: "aperture",
                     data: FieldData::Scalar(&ap),
@@ -247,6 +252,12 @@ impl FieldWriter {
                     data: FieldData::Scalar(&slip),
                 },
             ];
+            if cav.is_some() {
+                frac_points.push(Field {
+                    name: "fill",
+                    data: FieldData::Scalar(&fill),
+                });
+            }
             let frac_cells = [
                 Field {
                     name: "wet",

@@ -748,6 +748,18 @@ impl Simulation {
                 x[v] += alpha * dx[d];
             }
         }
+        // With a cavitation limit the fill fraction of a cavity is at least 0: an iterate that
+        // overshoots into the cavity branch (a first step into a closed notch asks for −5e8 Pa
+        // at a fine path's first node) is projected onto the empty state. The solution lies
+        // inside (the regularising slope feeds every cavity a little), so near convergence
+        // nothing is projected.
+        if let Some(c) = self.model.cavitation() {
+            let base = 2 * self.model.dofs.n_nodes;
+            let empty = c.pressure - c.modulus;
+            for v in &mut x[base..base + self.model.dofs.n_pnodes] {
+                *v = v.max(empty);
+            }
+        }
     }
 
     /// Assembles the residual (and the Jacobian when `jacobian`) at `x` for the step `(t − dt, t]`.

@@ -5,15 +5,21 @@
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
 //! A two-point flux with a positive conductance: the discrete flow operator is an M-matrix, so
 //! no spurious pressure oscillation at the front.
+//!
+//! With a cavitation limit ([`super::Cavitation`]) the flux is driven by the effective pressure,
+//! `q = G (p_e(p_a) − p_e(p_b))`: a cavity (a node below p_c) holds the vapour pressure, so it
+//! draws fluid from a full neighbour but passes none on (up to the regularising slope ε).
 
 use std::sync::Arc;
 
-use super::{Ctx, InterfaceGeometry, Term};
+use super::{effective_pressure, Cavitation, Ctx, InterfaceGeometry, Term};
 
 pub struct FractureFlow {
     pub geo: Arc<InterfaceGeometry>,
     pub viscosity: f64,
     pub residual_aperture: f64,
+    /// The cavitation limit (`fluid.cavitation_pressure`; None: none).
+    pub cavitation: Option<Cavitation>,
 }
 
 impl FractureFlow {
@@ -50,16 +56,19 @@ impl Term for FractureFlow {
         let npt = g.npt;
         let m = 4 * npt + 2;
         let (ra, rb) = (4 * npt, 4 * npt + 1);
-        let dp = ctx.x[vars[ra]] - ctx.x[vars[rb]];
+        let cav = self.cavitation.as_ref();
+        let (pa, da) = effective_pressure(cav, ctx.x[vars[ra]]);
+        let (pb, db) = effective_pressure(cav, ctx.x[vars[rb]]);
+        let dp = pa - pb;
         let gc = self.conductance(e, ctx.x);
         let q = gc * dp;
         r[ra] += q;
         r[rb] -= q;
         if let Some(k) = k {
-            k[ra * m + ra] += gc;
-            k[ra * m + rb] -= gc;
-            k[rb * m + ra] -= gc;
-            k[rb * m + rb] += gc;
+            k[ra * m + ra] += gc * da;
+            k[ra * m + rb] -= gc * db;
+            k[rb * m + ra] -= gc * da;
+            k[rb * m + rb] += gc * db;
             let f = dp / (12.0 * self.viscosity * g.length * g.length);
             for qp in 0..npt {
                 let d = self.geo.jump(e, qp, ctx.x);

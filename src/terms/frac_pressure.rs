@@ -16,23 +16,24 @@
 //! fixed while the Jacobian is formed (its dependence on u is a moving integration limit, left
 //! to the Newton iteration).
 //!
-//! With `fluid.cavitation_pressure` the load is max(p, p_cav) at each Gauss point: fluid in
-//! tension (the suction of a viscous tip, resolved on a fine path) does not pull the faces
-//! shut, which left the front point of a fine-path M-vertex run without a consistent wet or
-//! dry state (docs/stability.md "What fails today"). Only the load is limited: the fluid in
-//! tension still fills and conducts, so this is not a dry lag.
+//! With `fluid.cavitation_pressure` the load is the cavitation model's pressure p_e of the
+//! interpolated unknown at each Gauss point ([`super::Cavitation`]: p_c, to within the slope ε,
+//! where the fluid would be in tension): the suction of a viscous tip, resolved on a fine path,
+//! does not pull the faces shut, which left the front point of a fine-path M-vertex run without
+//! a consistent wet or dry state (docs/stability.md "What fails today"). With the fill model of
+//! the storage and flow terms the part below p_c is a cavity: a dry fluid lag.
 
 use std::sync::Arc;
 
-use super::{Ctx, IfaceGeom, InterfaceGeometry, Term};
+use super::{effective_pressure, Cavitation, Ctx, IfaceGeom, InterfaceGeometry, Term};
 use crate::fem::{line_shape, LINE_GAUSS3};
 
 pub struct FracturePressure {
     pub geo: Arc<InterfaceGeometry>,
     /// Elements with ω = 1 whatever their damage (opened by the perforation).
     pub perforated: Arc<Vec<bool>>,
-    /// The load is max(p_f, floor) (`fluid.cavitation_pressure`; −∞: none).
-    pub floor: f64,
+    /// The cavitation limit (`fluid.cavitation_pressure`; None: none).
+    pub cavitation: Option<Cavitation>,
 }
 
 /// Wetted part `[lo, hi]` of element `e` in ξ ∈ [−1, 1] (empty when `lo ≥ hi`): nothing off
@@ -73,13 +74,13 @@ impl Term for FracturePressure {
         }
         let base = 2 * self.geo.n_nodes;
         let p = [ctx.x[base + g.pnodes[0]], ctx.x[base + g.pnodes[1]]];
-        pressure_on_faces(g, [lo, hi], p, self.floor, r, k);
+        pressure_on_faces(g, [lo, hi], p, self.cavitation.as_ref(), r, k);
     }
 }
 
-/// The load of a fluid pressure, P1 between the end values `p` and not below `floor` (a
-/// cavitation pressure; −∞ for none), on both faces of element `g` over its part `[lo, hi]`
-/// (ξ ∈ [−1, 1]): `−∫ max(p, floor) N_i n` on the plus face, `+∫` on the minus face, in the
+/// The load of a fluid pressure, P1 between the end values `p` and limited by the cavitation
+/// model `cav` (None for none), on both faces of element `g` over its part `[lo, hi]`
+/// (ξ ∈ [−1, 1]): `−∫ p_e(p) N_i n` on the plus face, `+∫` on the minus face, in the
 /// local layout of [`InterfaceGeometry::vars`] with the two pressures last (the columns of
 /// `k`). Three Gauss points on the part: exact for P1 pressure × P2 shape on a
 /// straight element. Shared by the fracture pressure and the pore pressure on dry faces
@@ -88,7 +89,7 @@ pub(crate) fn pressure_on_faces(
     g: &IfaceGeom,
     [lo, hi]: [f64; 2],
     p: [f64; 2],
-    floor: f64,
+    cav: Option<&Cavitation>,
     r: &mut [f64],
     mut k: Option<&mut [f64]>,
 ) {
@@ -104,8 +105,8 @@ pub(crate) fn pressure_on_faces(
         let (nv, _) = line_shape(order, xi);
         let np = [0.5 * (1.0 - xi), 0.5 * (1.0 + xi)];
         let pv = np[0] * p[0] + np[1] * p[1];
-        // below the floor the load is the floor's, independent of p
-        let (pv, on) = if pv < floor { (floor, 0.0) } else { (pv, 1.0) };
+        // below the cavitation pressure the load is p_c's, to within the slope ε
+        let (pv, on) = effective_pressure(cav, pv);
         let w = wg * jac;
         for q in 0..npt {
             let (ip, im) = (2 * q, 2 * npt + 2 * q);

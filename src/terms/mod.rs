@@ -39,6 +39,70 @@ pub mod wellbore;
 
 pub use geometry::{IfaceGeom, InterfaceGeometry};
 
+/// The cavitation limit of the fracture fluid (`fluid.cavitation_pressure`): an Elrod–Adams
+/// ("p–θ") fill model on the pressure unknown. At or above the cavitation pressure p_c a node
+/// is full and its unknown is the fluid pressure; below it the node is partly empty (vapour at
+/// p_c, a fluid lag behind the crack tip) and the unknown measures the fill fraction,
+/// θ = 1 + (p − p_c)/β, β = [`Cavitation::MODULUS`], from full at p_c to empty at p_c − β. The
+/// fluid pushes on the faces and drives the cubic-law flow with the pressure
+/// p_e = p_c + ε (p − p_c) there, ε = [`Cavitation::SLOPE`], and it stores θ times the opening.
+/// So the fluid cannot be pulled into tension (its pressure stays within εβ = 1 kPa of p_c), a
+/// cavity fills from the full fluid next to it, and the mass balance stays exact. The slope is
+/// a regularisation: it keeps a cavity node's row non-singular where it has no opening yet (a
+/// closed notch), at the price of a flux ε G Δp between cavity nodes (Δp ≤ β), and the Newton
+/// iterates are kept at θ ≥ 0 (`solve`: a first step into a closed notch otherwise overshoots
+/// to −5e8 Pa: without that projection the fine-path M case failed its first step with every
+/// ε and β tried, 1e-4 … 1e-1 and 10 kPa … 1 MPa).
+#[derive(Clone, Copy, Debug)]
+pub struct Cavitation {
+    /// Cavitation pressure p_c (Pa, absolute).
+    pub pressure: f64,
+    /// Fill modulus β (Pa): the unknown falls by β from full to empty.
+    pub modulus: f64,
+}
+
+impl Cavitation {
+    /// Slope ε of the pressure below p_c.
+    pub const SLOPE: f64 = 1e-1;
+    /// Fill modulus β (Pa).
+    pub const MODULUS: f64 = 1e4;
+
+    /// Pressure p_e the fluid exerts (faces, flow) at unknown `p`, and dp_e/dp.
+    #[inline]
+    pub fn effective(&self, p: f64) -> (f64, f64) {
+        if p >= self.pressure {
+            (p, 1.0)
+        } else {
+            (
+                self.pressure + Self::SLOPE * (p - self.pressure),
+                Self::SLOPE,
+            )
+        }
+    }
+
+    /// Fill fraction θ at unknown `p` (1 where full, 0 where empty) and dθ/dp.
+    #[inline]
+    pub fn fill(&self, p: f64) -> (f64, f64) {
+        if p >= self.pressure {
+            (1.0, 0.0)
+        } else {
+            (1.0 + (p - self.pressure) / self.modulus, 1.0 / self.modulus)
+        }
+    }
+}
+
+/// [`Cavitation::effective`], or `p` itself without a cavitation limit.
+#[inline]
+pub fn effective_pressure(cav: Option<&Cavitation>, p: f64) -> (f64, f64) {
+    cav.map_or((p, 1.0), |c| c.effective(p))
+}
+
+/// [`Cavitation::fill`], or a full node without a cavitation limit.
+#[inline]
+pub fn fill_fraction(cav: Option<&Cavitation>, p: f64) -> (f64, f64) {
+    cav.map_or((1.0, 0.0), |c| c.fill(p))
+}
+
 /// Committed history variables (updated only when a step converges).
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct History {

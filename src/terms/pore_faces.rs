@@ -69,7 +69,7 @@ impl Term for PorePressureOnFaces {
         let p = [ctx.x[self.pm[e][0]], ctx.x[self.pm[e][1]]];
         for part in self.dry_parts(e, ctx) {
             if part[0] < part[1] {
-                pressure_on_faces(g, part, p, f64::NEG_INFINITY, r, k.as_deref_mut());
+                pressure_on_faces(g, part, p, None, r, k.as_deref_mut());
             }
         }
     }

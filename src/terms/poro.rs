@@ -346,6 +346,8 @@ pub struct CoupledLeakoff {
     pub exchange: f64,
     /// The diffusion layer of `leakoff.exchange_law = "boundary_layer"`; `None`: λ constant.
     pub layer: Option<BoundaryLayer>,
+    /// The cavitation limit of the fracture fluid: a cavity exchanges at its vapour pressure.
+    pub cavitation: Option<super::Cavitation>,
 }
 
 /// The pressure diffusion layer beside a fracture face that the matrix mesh does not resolve.
@@ -459,8 +461,12 @@ impl CoupledLeakoff {
     /// Leak-off rate of element `e` at `x` over the step `(t − dt, t]` (m²/s).
     pub fn rate(&self, e: usize, x: &[f64], t: f64, dt: f64, t_wet: &[f64], wet: &[bool]) -> f64 {
         let (pf, pm, hl) = self.elems[e];
+        let cav = self.cavitation.as_ref();
         (0..2)
-            .map(|k| self.coefficient(e, k, t, dt, t_wet, wet) * hl * (x[pf[k]] - x[pm[k]]))
+            .map(|k| {
+                let pe = super::effective_pressure(cav, x[pf[k]]).0;
+                self.coefficient(e, k, t, dt, t_wet, wet) * hl * (pe - x[pm[k]])
+            })
             .sum()
     }
 }
@@ -487,13 +493,14 @@ impl Term for CoupledLeakoff {
         let mut k = k;
         for a in 0..2 {
             let c = self.coefficient(e, a, ctx.t, ctx.dt, ctx.t_wet, &ctx.hist.wet) * hl;
-            let q = c * (ctx.x[vars[a]] - ctx.x[vars[2 + a]]);
+            let (pe, dpe) = super::effective_pressure(self.cavitation.as_ref(), ctx.x[vars[a]]);
+            let q = c * (pe - ctx.x[vars[2 + a]]);
             r[a] += q;
             r[2 + a] -= q;
             if let Some(k) = k.as_deref_mut() {
-                k[a * 4 + a] += c;
+                k[a * 4 + a] += c * dpe;
                 k[a * 4 + 2 + a] -= c;
-                k[(2 + a) * 4 + a] -= c;
+                k[(2 + a) * 4 + a] -= c * dpe;
                 k[(2 + a) * 4 + 2 + a] += c;
             }
         }
