@@ -748,11 +748,15 @@ impl Simulation {
                 x[v] += alpha * dx[d];
             }
         }
-        // With a cavitation limit the fill fraction of a cavity is at least 0: an iterate that
-        // overshoots into the cavity branch (a first step into a closed notch asks for −5e8 Pa
-        // at a fine path's first node) is projected onto the empty state. The solution lies
-        // inside (the regularising slope feeds every cavity a little), so near convergence
-        // nothing is projected.
+        self.project_cavities(x);
+    }
+
+    /// With a cavitation limit the fill fraction of a cavity is at least 0: an iterate that
+    /// overshoots into the cavity branch (a first step into a closed notch asks for −5e8 Pa at a
+    /// fine path's first node), or a node joining the wet network with the pressure it held
+    /// while dry, is projected onto the empty state. The solution lies inside (the regularising
+    /// slope feeds every cavity a little), so near convergence nothing is projected.
+    fn project_cavities(&self, x: &mut [f64]) {
         if let Some(c) = self.model.cavitation() {
             let base = 2 * self.model.dofs.n_nodes;
             let empty = c.pressure - c.modulus;
@@ -793,6 +797,7 @@ impl Simulation {
     /// Newton on all unknowns for the step ending at `t`.
     fn newton(&mut self, x: &mut [f64], t: f64, dt: f64) -> Result<NewtonResult, NewtonFailure> {
         let x_old = self.x.clone();
+        self.project_cavities(x);
         if self.settings.reuse != ReuseFactorization::Run {
             self.recycled.clear();
         }
