@@ -111,7 +111,9 @@ pub fn value(model: &Model, x: &[f64], p: &Located) -> f64 {
         Site::Fracture { elem, s } => {
             let g = &model.geo.elems[elem];
             let base = 2 * model.dofs.n_nodes;
-            (1.0 - s) * x[base + g.pnodes[0]] + s * x[base + g.pnodes[1]]
+            let raw = (1.0 - s) * x[base + g.pnodes[0]] + s * x[base + g.pnodes[1]];
+            // the fluid's pressure (p_c in a cavity), as in the fracture output
+            crate::terms::effective_pressure(model.cavitation().as_ref(), raw).0
         }
     }
 }

@@ -766,6 +766,77 @@ impl Simulation {
         }
     }
 
+    /// Debugging aid (`MONOFRAC_DEBUG_TERMS=1` with `MONOFRAC_DEBUG`): how far each term's
+    /// residual is from linear along the Newton direction, `r(x + α dx) − r(x) − α D r(x)[dx]`
+    /// at α = 1/2 (the derivative by a difference at 1e-6), in the merit's scaling and relative
+    /// to the merit at `x`, with the dof where it is largest. The term that makes a full step
+    /// overshoot is the one to look at.
+    #[allow(clippy::too_many_arguments)]
+    fn debug_term_nonlinearity(
+        &mut self,
+        x: &[f64],
+        x_old: &[f64],
+        t: f64,
+        dt: f64,
+        secant: bool,
+        dx: &[f64],
+        phi0: f64,
+    ) {
+        let (alpha, eps) = (0.5, 1e-6);
+        let mut out = Vec::new();
+        for i in 0..self.model.terms.len() {
+            let at = |s: &mut Self, a: f64| {
+                let mut trial = x.to_vec();
+                s.add_step(&mut trial, dx, a);
+                let ctx = Ctx {
+                    x: &trial,
+                    x_old,
+                    t,
+                    dt,
+                    hist: &s.hist,
+                    wet: &s.active,
+                    pnode_wet: &s.pnode_active,
+                    t_wet: &s.hist.t_wet,
+                    dry_scale: s.model.scales.q / s.model.scales.p,
+                    secant,
+                };
+                s.assembler
+                    .assemble(&s.model.terms[i..=i], &s.model.dofs, &ctx, false);
+                s.assembler.residual.clone()
+            };
+            let r0 = at(self, 0.0);
+            let re = at(self, eps);
+            let ra = at(self, alpha);
+            let d: Vec<f64> = (0..r0.len())
+                .map(|k| ra[k] - r0[k] - alpha / eps * (re[k] - r0[k]))
+                .collect();
+            let m = self.merit(&d);
+            let sc = &self.model.scales;
+            let worst = (0..d.len())
+                .max_by(|&a, &b| {
+                    let w = |k: usize| {
+                        (d[k]
+                            / match self.model.dofs.dof_field[k] {
+                                Field::U => sc.force,
+                                Field::Pm => sc.q_m,
+                                _ => sc.q,
+                            })
+                        .abs()
+                    };
+                    w(a).total_cmp(&w(b))
+                })
+                .unwrap_or(0);
+            out.push((m / phi0, self.model.terms[i].name(), worst));
+        }
+        out.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (v, name, k) in out.iter().take(4) {
+            eprintln!(
+                "      nonlinearity at 1/2: {name:<24} {v:.3e} of the merit (largest at dof {k}, {:?})",
+                self.model.dofs.dof_field[*k]
+            );
+        }
+    }
+
     /// Assembles the residual (and the Jacobian when `jacobian`) at `x` for the step `(t − dt, t]`.
     fn assemble_at(
         &mut self,
@@ -1114,6 +1185,9 @@ impl Simulation {
                     line.push_str(&format!(" {a:.0e}:{:.6}", phi / phi0));
                 }
                 eprintln!("      merit ratio along dx:{line}");
+                if std::env::var_os("MONOFRAC_DEBUG_TERMS").is_some() {
+                    self.debug_term_nonlinearity(x, &x_old, t, dt, secant, &dx, phi0);
+                }
             }
             let mut alpha = 1.0;
             if self.settings.line_search {
