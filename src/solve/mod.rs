@@ -828,6 +828,33 @@ impl Simulation {
                 .unwrap_or(0);
             out.push((m / phi0, self.model.terms[i].name(), worst));
         }
+        // the wet interface point whose opening the direction changes most against its own
+        let mut full = x.to_vec();
+        self.add_step(&mut full, dx, 1.0);
+        let w_res = self.model.case.fracture.residual_aperture.unwrap_or(1e-6);
+        let mut big = (0.0, 0, 0, 0.0, 0.0);
+        for e in 0..self.model.geo.elems.len() {
+            if !self.active.get(e).copied().unwrap_or(false) {
+                continue;
+            }
+            for k in 0..self.model.geo.elems[e].npt {
+                let w0 = self.model.geo.jump(e, k, x)[1];
+                let w1 = self.model.geo.jump(e, k, &full)[1];
+                let ratio = (w1.max(0.0) - w0.max(0.0)).abs() / (w0.max(0.0) + w_res);
+                if ratio > big.0 {
+                    big = (ratio, e, k, w0, w1);
+                }
+            }
+        }
+        eprintln!(
+            "      largest opening change along dx: element {} point {} from {:.3e} to {:.3e} m at α = 1 ({:.1}× its hydraulic aperture; damage {:.4})",
+            big.1,
+            big.2,
+            big.3,
+            big.4,
+            big.0,
+            self.hist.damage.get(big.1).map_or(0.0, |d| d[big.2])
+        );
         out.sort_by(|a, b| b.0.total_cmp(&a.0));
         for (v, name, k) in out.iter().take(4) {
             eprintln!(
