@@ -788,20 +788,7 @@ impl Simulation {
             let at = |s: &mut Self, a: f64| {
                 let mut trial = x.to_vec();
                 s.add_step(&mut trial, dx, a);
-                let ctx = Ctx {
-                    x: &trial,
-                    x_old,
-                    t,
-                    dt,
-                    hist: &s.hist,
-                    wet: &s.active,
-                    pnode_wet: &s.pnode_active,
-                    t_wet: &s.hist.t_wet,
-                    dry_scale: s.model.scales.q / s.model.scales.p,
-                    secant,
-                };
-                s.assembler
-                    .assemble(&s.model.terms[i..=i], &s.model.dofs, &ctx, false);
+                s.assemble_terms_at(i..i + 1, &trial, x_old, t, dt, secant, false);
                 s.assembler.residual.clone()
             };
             let r0 = at(self, 0.0);
@@ -874,6 +861,22 @@ impl Simulation {
         secant: bool,
         jacobian: bool,
     ) {
+        let all = 0..self.model.terms.len();
+        self.assemble_terms_at(all, x, x_old, t, dt, secant, jacobian);
+    }
+
+    /// [`Self::assemble_at`] for the terms `terms` of the model only.
+    #[allow(clippy::too_many_arguments)]
+    fn assemble_terms_at(
+        &mut self,
+        terms: std::ops::Range<usize>,
+        x: &[f64],
+        x_old: &[f64],
+        t: f64,
+        dt: f64,
+        secant: bool,
+        jacobian: bool,
+    ) {
         let ta = Instant::now();
         let ctx = Ctx {
             x,
@@ -888,7 +891,7 @@ impl Simulation {
             secant,
         };
         self.assembler
-            .assemble(&self.model.terms, &self.model.dofs, &ctx, jacobian);
+            .assemble(&self.model.terms[terms], &self.model.dofs, &ctx, jacobian);
         self.timing.assembly_s += ta.elapsed().as_secs_f64();
     }
 
