@@ -179,3 +179,49 @@ fn a_reused_factorization_gives_the_same_iterates_with_fewer_factorizations() {
         );
     }
 }
+
+/// `solver.secant_after_cut = false` (keep the consistent tangent after a cut step unless the
+/// loading pattern changed; docs/stability.md) on the shipped M case, to 8 s: the same crack
+/// to a tenth of the 1 % target (measured: the same to 5 digits) in fewer Newton iterations
+/// than the default (measured: 409 against 442), so the key does act.
+#[test]
+fn keeping_the_consistent_tangent_after_a_cut_gives_the_same_crack() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let run = |flag: &str| {
+        let out = std::env::temp_dir().join(format!("monofrac-sac-{}-{flag}", std::process::id()));
+        let sets: Vec<String> = [
+            format!("solver.secant_after_cut={flag}"),
+            "time.end=8".into(),
+            "time.output_times=[8.0]".into(),
+            "verify.times=[8.0]".into(),
+        ]
+        .to_vec();
+        let opts = monofrac::run::RunOptions {
+            quiet: true,
+            no_fields: true,
+            ..Default::default()
+        };
+        let r = monofrac::run::run_case(&root.join("cases/kgd_viscosity.toml"), &sets, &out, &opts)
+            .unwrap_or_else(|e| panic!("{flag}: {e}"));
+        let _ = std::fs::remove_dir_all(&out);
+        r.summary
+    };
+    let (secant, consistent) = (run("true"), run("false"));
+    let (a, b) = (&secant.final_metrics, &consistent.final_metrics);
+    for (name, x, y) in [
+        ("tip length", a.tip_length_m, b.tip_length_m),
+        ("inlet aperture", a.inlet_aperture_m, b.inlet_aperture_m),
+        ("net pressure", a.net_pressure_pa, b.net_pressure_pa),
+    ] {
+        assert!(
+            (x - y).abs() <= 1e-3 * x.abs(),
+            "{name}: {x} with the secant after a cut, {y} without"
+        );
+    }
+    assert!(
+        consistent.counters.newton_iterations < secant.counters.newton_iterations,
+        "{} Newton iterations without the secant after a cut, {} with",
+        consistent.counters.newton_iterations,
+        secant.counters.newton_iterations
+    );
+}

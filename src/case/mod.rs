@@ -582,6 +582,13 @@ pub struct Solver {
     /// it halves the Newton iterations of the reorientation scene and adds 60 % to those of the
     /// free-path multi-cluster one, docs/stability.md).
     pub front_freeze_on_reversal: Option<bool>,
+    /// Take a secant interface tangent for the Newton direction after an iteration whose step
+    /// the line search cut (default true). false: keep the consistent tangent unless the
+    /// interface points' loading pattern changed, which breaks the consistent-cut / secant
+    /// two-cycle of the free-path scenes (−9 % Newton iterations, −20 % time at the default
+    /// free-path resolution; fronts on knife-edge meshes may move by an element;
+    /// docs/stability.md).
+    pub secant_after_cut: Option<bool>,
     /// Lump the effective storage of the matrix pore pressure (default true): no overshoot
     /// below drained boundaries when Δt < h²/(6 c_v) (docs/verification.md).
     pub pressure_stabilization: Option<bool>,

@@ -52,6 +52,8 @@ pub struct Settings {
     pub freeze_cover_after: usize,
     /// Also freeze it when a front reverses (`solver.front_freeze_on_reversal`).
     pub freeze_cover_on_reversal: bool,
+    /// A secant direction after a cut step (`solver.secant_after_cut`).
+    pub secant_after_cut: bool,
     /// Krylov solves (GCR) on a reused factorization (`solver.reuse_factorization`).
     pub reuse: ReuseFactorization,
     pub reuse_max_krylov: usize,
@@ -91,6 +93,7 @@ impl Settings {
             error_tolerance: t.error_tolerance,
             freeze_cover_after: s.front_freeze_iterations.unwrap_or(FREEZE_COVER_AFTER),
             freeze_cover_on_reversal: s.front_freeze_on_reversal.unwrap_or(false),
+            secant_after_cut: s.secant_after_cut.unwrap_or(true),
             reuse: s.reuse_factorization.unwrap_or_default(),
             reuse_max_krylov: s.reuse_max_krylov.unwrap_or(20),
             implicit_wetting: s
@@ -941,7 +944,8 @@ impl Simulation {
                     .iter()
                     .zip(&prev_pattern)
                     .any(|(a, b)| (a ^ b) & branches::LOADING != 0);
-            let secant = !force_consistent && it > 0 && (loading_changed || last_alpha < 1.0);
+            let cut = last_alpha < 1.0 && self.settings.secant_after_cut;
+            let secant = !force_consistent && it > 0 && (loading_changed || cut);
             force_consistent = false;
             if it == 0 {
                 self.branch_tracker.start(&pattern);
