@@ -327,8 +327,7 @@ fn cluster_metrics(
     let dist = &model.cluster_dist[c];
     let base = 2 * model.dofs.n_nodes;
     if model.dofs.n_pnodes > 0 {
-        let cav = model.cavitation();
-        m.inlet_pressure_pa = crate::terms::effective_pressure(cav.as_ref(), x[base + ip.pnode]).0;
+        m.inlet_pressure_pa = model.fluid_pressure(x[base + ip.pnode]);
         m.net_pressure_pa = m.inlet_pressure_pa - ip.closure;
     }
     // the wings: the fully broken elements at the injection point, else the wetted ones (in a

@@ -193,6 +193,12 @@ impl Model {
         self.storage.as_ref().and_then(|s| s.cavitation)
     }
 
+    /// The fracture fluid's pressure at the p_f unknown `p`: `p` itself, or p_c (to within the
+    /// regularising slope) in a cavity under a cavitation limit ([`Cavitation::effective`]).
+    pub fn fluid_pressure(&self, p: f64) -> f64 {
+        crate::terms::effective_pressure(self.cavitation().as_ref(), p).0
+    }
+
     /// Fraction of each fracture in the modelled domain (`injection.share`, `wellbore.share`).
     pub fn share(&self) -> f64 {
         self.clusters.first().map_or(1.0, |c| c.share)
@@ -968,10 +974,10 @@ impl Model {
         let mut wellbore = None;
         if has_pf {
             let p_ref: Vec<f64> = (0..n_pnodes).map(|i| x0[2 * n_nodes + i]).collect();
-            let cavitation = case.fluid.cavitation_pressure.map(|pc| Cavitation {
-                pressure: pc,
-                modulus: Cavitation::MODULUS,
-            });
+            let cavitation = case
+                .fluid
+                .cavitation_pressure
+                .map(|pressure| Cavitation { pressure });
             let st = FractureStorage {
                 geo: geo.clone(),
                 compressibility: case.fluid.compressibility,

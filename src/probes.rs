@@ -113,7 +113,7 @@ pub fn value(model: &Model, x: &[f64], p: &Located) -> f64 {
             let base = 2 * model.dofs.n_nodes;
             let raw = (1.0 - s) * x[base + g.pnodes[0]] + s * x[base + g.pnodes[1]];
             // the fluid's pressure (p_c in a cavity), as in the fracture output
-            crate::terms::effective_pressure(model.cavitation().as_ref(), raw).0
+            model.fluid_pressure(raw)
         }
     }
 }

@@ -203,11 +203,6 @@ fn step_ctx<'a>(
 }
 
 fn check_model(order: usize, m: &Model) {
-    check_model_tol(order, m, 1e-6);
-}
-
-/// [`check_model`] with the largest FD error allowed, relative to each row's largest entry.
-fn check_model_tol(order: usize, m: &Model, tol: f64) {
     let (x, hist) = rich_state(m);
     let t_wet: Vec<f64> = hist
         .t_wet
@@ -262,7 +257,7 @@ fn check_model_tol(order: usize, m: &Model, tol: f64) {
         let err = fd_jacobian_error(term.as_ref(), &ctx, &elems, &scales);
         println!("order {order}: {:<20} max FD error {err:.2e}", term.name());
         assert!(
-            err < tol,
+            err < 1e-6,
             "{}: Jacobian differs from finite differences by {err:.3e}",
             term.name()
         );
@@ -312,7 +307,7 @@ fn viscous_cohesive_term_matches_finite_differences() {
 }
 
 /// The cavitation limit (`fluid.cavitation_pressure`, the fill model of `terms::Cavitation`)
-/// with p_c in the middle of the state's pressures (4–6 MPa), so nodes lie on both sides: the
+/// with p_c in the middle of the state's pressures (4.5–5.5 MPa), so nodes lie on both sides: the
 /// fracture pressure, storage (fill fraction θ), cubic-law flow and the coupled exchange with
 /// the matrix (all driven by the effective pressure p_e) against finite differences, on a
 /// scene without and one with a poroelastic matrix. Then the two limits the model is built on:
@@ -334,12 +329,7 @@ fn cavitation_terms_match_finite_differences() {
         "{below} of {} pressure nodes below p_c",
         p.len()
     );
-    // Rows whose every Gauss point lies in a cavity have p-derivatives ε times the full ones,
-    // while the residual keeps the size of p_c's load: the central difference's round-off,
-    // 1e-16 |r| / (ε h) relative, h = 1e-6 of the pressure scale, is ~1e-10 / ε of such a row
-    // (1.6e-6 measured at ε = 1e-4). So 1e-5 here; a missing ε or θ factor is an O(1) error.
-    let tol = 1e-5;
-    check_model_tol(2, &m, tol);
+    check_model(2, &m);
     let mp = model(
         2,
         "",
@@ -355,7 +345,7 @@ fn cavitation_terms_match_finite_differences() {
         ],
     );
     assert!(mp.coupled.is_some());
-    check_model_tol(2, &mp, tol);
+    check_model(2, &mp);
     // with every pressure below a 6 MPa p_c, the load is that of p_e without the limit
     let limited = model(
         2,

@@ -222,7 +222,7 @@ impl FieldWriter {
                     ap.push(j[1].max(0.0));
                     slip.push(j[0] - g.delta_init[k][0]);
                     let raw = if has_p { geo.pressure(e, k, x) } else { 0.0 };
-                    pf.push(crate::terms::effective_pressure(cav.as_ref(), raw).0);
+                    pf.push(m.fluid_pressure(raw));
                     fill.push(crate::terms::fill_fraction(cav.as_ref(), raw).0);
                     dmg.push(sim.hist.damage[e][k]);
                 }

@@ -23,7 +23,7 @@ use crate::dof::{Field, FIXED};
 use crate::linalg::krylov::{gcr, Recycled};
 use crate::linalg::{make_solver, CscRef, LinearSolver, LinearSolverError};
 use crate::model::Model;
-use crate::terms::{Ctx, History};
+use crate::terms::{Cavitation, Ctx, History};
 
 /// Iterations over which the residual must fall by a factor 2 before a step is given up as
 /// stagnant (see the Newton loop).
@@ -728,21 +728,23 @@ impl Simulation {
     }
 
     fn merit(&self, r: &[f64]) -> f64 {
-        let sc = &self.model.scales;
-        self.model
-            .dofs
-            .dof_field
-            .iter()
-            .enumerate()
-            .map(|(d, f)| {
-                let v = match f {
-                    Field::U => r[d] / sc.force,
-                    Field::Pf | Field::Qc | Field::Pw => r[d] / sc.q,
-                    Field::Pm => r[d] / sc.q_m,
-                };
+        (0..self.model.dofs.dof_field.len())
+            .map(|d| {
+                let v = r[d] / self.residual_scale(d);
                 v * v
             })
             .sum()
+    }
+
+    /// The scale of the residual of dof `d` in the merit: force for momentum, flux for the
+    /// mass rows of the fracture (and the wellbore) and of the matrix.
+    fn residual_scale(&self, d: usize) -> f64 {
+        let sc = &self.model.scales;
+        match self.model.dofs.dof_field[d] {
+            Field::U => sc.force,
+            Field::Pf | Field::Qc | Field::Pw => sc.q,
+            Field::Pm => sc.q_m,
+        }
     }
 
     fn add_step(&self, x: &mut [f64], dx: &[f64], alpha: f64) {
@@ -762,7 +764,7 @@ impl Simulation {
     fn project_cavities(&self, x: &mut [f64]) {
         if let Some(c) = self.model.cavitation() {
             let base = 2 * self.model.dofs.n_nodes;
-            let empty = c.pressure - c.modulus;
+            let empty = c.pressure - Cavitation::MODULUS;
             for v in &mut x[base..base + self.model.dofs.n_pnodes] {
                 *v = v.max(empty);
             }
@@ -801,20 +803,9 @@ impl Simulation {
                 .map(|k| ra[k] - r0[k] - alpha / eps * (re[k] - r0[k]))
                 .collect();
             let m = self.merit(&d);
-            let sc = &self.model.scales;
+            let w = |k: usize| (d[k] / self.residual_scale(k)).abs();
             let worst = (0..d.len())
-                .max_by(|&a, &b| {
-                    let w = |k: usize| {
-                        (d[k]
-                            / match self.model.dofs.dof_field[k] {
-                                Field::U => sc.force,
-                                Field::Pm => sc.q_m,
-                                _ => sc.q,
-                            })
-                        .abs()
-                    };
-                    w(a).total_cmp(&w(b))
-                })
+                .max_by(|&a, &b| w(a).total_cmp(&w(b)))
                 .unwrap_or(0);
             out.push((m / phi0, self.model.terms[i].name(), worst));
         }

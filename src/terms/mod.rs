@@ -57,14 +57,12 @@ pub use geometry::{IfaceGeom, InterfaceGeometry};
 pub struct Cavitation {
     /// Cavitation pressure p_c (Pa, absolute).
     pub pressure: f64,
-    /// Fill modulus β (Pa): the unknown falls by β from full to empty.
-    pub modulus: f64,
 }
 
 impl Cavitation {
     /// Slope ε of the pressure below p_c.
     pub const SLOPE: f64 = 1e-1;
-    /// Fill modulus β (Pa).
+    /// Fill modulus β (Pa): the unknown falls by β from full to empty.
     pub const MODULUS: f64 = 1e4;
 
     /// Pressure p_e the fluid exerts (faces, flow) at unknown `p`, and dp_e/dp.
@@ -86,7 +84,10 @@ impl Cavitation {
         if p >= self.pressure {
             (1.0, 0.0)
         } else {
-            (1.0 + (p - self.pressure) / self.modulus, 1.0 / self.modulus)
+            (
+                1.0 + (p - self.pressure) / Self::MODULUS,
+                1.0 / Self::MODULUS,
+            )
         }
     }
 }
