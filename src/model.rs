@@ -995,6 +995,7 @@ impl Model {
                 geo: geo.clone(),
                 viscosity: case.fluid.viscosity,
                 residual_aperture: w_res,
+                law: case.fracture.hydraulic_aperture,
                 cavitation,
             }));
             let pf_vars: Vec<usize> = clusters.iter().map(|c| c.var).collect();

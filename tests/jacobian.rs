@@ -299,6 +299,16 @@ fn every_term_matches_finite_differences_p2() {
     check(2);
 }
 
+/// The cubic law with the residual aperture as an offset (`w_h = w + w_res`) instead of the
+/// default floor (`w_h³ = w³ + w_res³`), on the same state.
+#[test]
+fn offset_hydraulic_aperture_matches_finite_differences() {
+    check_with(
+        2,
+        &["mesh.refine=2", "fracture.hydraulic_aperture=\"offset\""],
+    );
+}
+
 /// The cohesive term with a viscous damage (`cohesive.viscosity`, here η = Δt: the damage goes
 /// half way to its rate-independent value), on the same state.
 #[test]

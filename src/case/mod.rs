@@ -460,8 +460,12 @@ pub struct Fracture {
     /// notch in each direction. 0: the fracture initiates from intact rock.
     #[serde(default)]
     pub initial_length: f64,
-    /// Residual hydraulic aperture w_res (m) added to the opening in the cubic law.
+    /// Residual hydraulic aperture w_res (m): the conductivity of closed or intact parts of a
+    /// path. How it combines with the opening: `hydraulic_aperture`.
     pub residual_aperture: Option<f64>,
+    /// The hydraulic aperture w_h of the cubic law from the opening w and `residual_aperture`.
+    #[serde(default)]
+    pub hydraulic_aperture: HydraulicAperture,
     /// Prescribed fracture paths (names in `mesh.fracture_paths`) whose interfaces are fully
     /// broken and dry at t = 0: pre-existing closed fractures or faults, carrying compression by
     /// contact and shear by friction only (`cohesive.friction_angle_deg`).
@@ -489,6 +493,19 @@ pub enum ExchangeLaw {
     /// by p_f − p_m), becoming the constant λ once the layer has filled the node's patch.
     #[default]
     BoundaryLayer,
+}
+
+/// How the residual aperture w_res enters the cubic law (`fracture.hydraulic_aperture`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HydraulicAperture {
+    /// `w_h³ = w³ + w_res³`: a floor, w_res where the path is closed, the opening (to a
+    /// relative w_res³/w³) where it is open.
+    #[default]
+    Floor,
+    /// `w_h = w + w_res` (before 2026-12-24, fourth session): biases the conductance of an open
+    /// crack by 3 w_res/w (3 % at w = 100 µm, w_res = 1 µm).
+    Offset,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]

@@ -1,5 +1,9 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
-//! `w_h = <δ_n> + w_res` (the residual hydraulic aperture keeps the conductivity positive).
+//! `w_h³ = <δ_n>³ + w_res³` (`fracture.hydraulic_aperture = "floor"`, the default) or
+//! `w_h = <δ_n> + w_res` (`"offset"`); the residual hydraulic aperture keeps the conductivity
+//! positive where the path is closed. The floor leaves an open crack's conductance alone (to
+//! w_res³/w³); the offset raises it by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet
+//! opening (docs/verification.md "M̃ vertex").
 //!
 //! With P1 pressure the element reduces to a conductance between its end nodes,
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
@@ -13,23 +17,38 @@
 use std::sync::Arc;
 
 use super::{effective_pressure, Cavitation, Ctx, InterfaceGeometry, Term};
+use crate::case::HydraulicAperture;
 
 pub struct FractureFlow {
     pub geo: Arc<InterfaceGeometry>,
     pub viscosity: f64,
     pub residual_aperture: f64,
+    /// How `residual_aperture` combines with the opening (`fracture.hydraulic_aperture`).
+    pub law: HydraulicAperture,
     /// The cavitation limit (`fluid.cavitation_pressure`; None: none).
     pub cavitation: Option<Cavitation>,
 }
 
 impl FractureFlow {
-    /// Conductance G (m³/(Pa·s) per m... i.e. m²/(Pa·s)) of element `e` at state `x`.
+    /// `w_h³` and `d(w_h³)/dw` at the opening `w ≥ 0`.
+    #[inline]
+    pub fn cube(&self, w: f64) -> (f64, f64) {
+        let r = self.residual_aperture;
+        match self.law {
+            HydraulicAperture::Floor => (w * w * w + r * r * r, 3.0 * w * w),
+            HydraulicAperture::Offset => {
+                let wh = w + r;
+                (wh * wh * wh, 3.0 * wh * wh)
+            }
+        }
+    }
+
+    /// Conductance G (m²/(Pa·s)) of element `e` at state `x`.
     pub fn conductance(&self, e: usize, x: &[f64]) -> f64 {
         let g = &self.geo.elems[e];
         let mut c = 0.0;
         for q in 0..g.npt {
-            let wh = self.geo.aperture(e, q, x) + self.residual_aperture;
-            c += g.weight[q] * wh * wh * wh;
+            c += g.weight[q] * self.cube(self.geo.aperture(e, q, x)).0;
         }
         c / (12.0 * self.viscosity * g.length * g.length)
     }
@@ -75,8 +94,7 @@ impl Term for FractureFlow {
                 if d[1] < 0.0 {
                     continue;
                 }
-                let wh = d[1].max(0.0) + self.residual_aperture;
-                let c = f * g.weight[qp] * 3.0 * wh * wh;
+                let c = f * g.weight[qp] * self.cube(d[1]).1;
                 let n = g.n[qp];
                 for a in 0..2 {
                     let (cp, cm) = (2 * qp + a, 2 * npt + 2 * qp + a);
