@@ -118,10 +118,11 @@ fn kgd_leakoff_verifies_at_the_shipped_resolution() {
 /// 10 s (l = 3.2 m; `monofrac verify kgd-leakoff-viscosity` runs to 100 s, l = 10 m), against
 /// the M~ vertex (the leak-off balance for l, the series constants of `scripts/kgd-vertex-series`
 /// for w0 and p0). At 10 s the length and the pressure meet their targets (1 % and 3 %; measured
-/// -0.52 % and -0.04 %); the inlet opening does not (measured -6.2 %: the viscous tip at
-/// l / h = 39 and the leak-off limiter's band w_c / w0 = 11 %, docs/verification.md; -2.8 % at
-/// 100 s), so verify reports a miss (exit 1) and the opening is held to 8 %, the measured error
-/// with a margin for step scatter. At every step from 1.5 s the cohesive tip follows the leak-off
+/// -0.52 % and +1.5 %); the inlet opening does not (measured -3.5 ... -4.0 % with the cubic law's
+/// floor, depending on the output times the steps meet; -6.2 % with the offset law before it:
+/// the viscous tip at l / h = 39 and the leak-off limiter's band w_c / w0 = 11 %,
+/// docs/verification.md; -1.2 % at 100 s), so verify reports a miss (exit 1) and the opening is
+/// held to 5 %, the measured error with a margin for step scatter (the offset law fails it). At every step from 1.5 s the cohesive tip follows the leak-off
 /// balance: the volume balance gives l_bal = Q0 sqrt(t) / (pi C') (1 - eta) with eta the fraction
 /// of the injection the fracture stores (the leak-off vertex has eta -> 0); the tip (the farthest
 /// damaged Lobatto point) is quantised to half an element, so it lies within an element of l_bal:
@@ -159,7 +160,7 @@ fn kgd_leakoff_viscosity_tip_follows_the_leakoff_balance() {
     let e = &v[0]["rel_error"];
     let err = |i: usize| e[i].as_f64().unwrap().abs();
     assert!(err(0) <= 0.01, "length error {} at 10 s", err(0));
-    assert!(err(1) <= 0.08, "inlet opening error {} at 10 s", err(1));
+    assert!(err(1) <= 0.05, "inlet opening error {} at 10 s", err(1));
     assert!(err(2) <= 0.03, "inlet pressure error {} at 10 s", err(2));
     let dir = out.join("kgd_leakoff_viscosity");
     // the 40 m path in 490 elements
