@@ -1,9 +1,12 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
-//! `w_h³ = <δ_n>³ + w_res³` (`fracture.hydraulic_aperture = "floor"`, the default) or
-//! `w_h = <δ_n> + w_res` (`"offset"`); the residual hydraulic aperture keeps the conductivity
-//! positive where the path is closed. The floor leaves an open crack's conductance alone (to
-//! w_res³/w³); the offset raises it by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet
-//! opening (docs/verification.md "M̃ vertex").
+//! `w_h = w + w_res e^(−w/(2 w_res))`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
+//! the default) or `w_h = w + w_res` (`"offset"`); the residual hydraulic aperture keeps the
+//! conductivity positive where the path is closed. The floor leaves an open crack's conductance
+//! alone (w_h − w = 0.007 w_res at w = 10 w_res) and keeps the slope dw_h/dw = ½ at w = 0; the
+//! offset raises the conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet
+//! opening. A floor without slope at w = 0 (w_h³ = w³ + w_res³, tried first) hides from Newton
+//! that opening a closed element lets fluid in, and the first step into a closed notch found no
+//! descent (docs/verification.md "M̃ vertex").
 //!
 //! With P1 pressure the element reduces to a conductance between its end nodes,
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
@@ -35,7 +38,12 @@ impl FractureFlow {
     pub fn cube(&self, w: f64) -> (f64, f64) {
         let r = self.residual_aperture;
         match self.law {
-            HydraulicAperture::Floor => (w * w * w + r * r * r, 3.0 * w * w),
+            HydraulicAperture::Floor => {
+                // w_h = w + w_res e^(−w / 2w_res): w_res at w = 0, slope ½ there, w beyond a few w_res
+                let e = (-0.5 * w / r).exp();
+                let wh = w + r * e;
+                (wh * wh * wh, 3.0 * wh * wh * (1.0 - 0.5 * e))
+            }
             HydraulicAperture::Offset => {
                 let wh = w + r;
                 (wh * wh * wh, 3.0 * wh * wh)
