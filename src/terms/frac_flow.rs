@@ -1,12 +1,13 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
-//! `w_h = w + w_res e^(−w/(2 w_res))`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
+//! `w_h = w + w_res e^(−(w/w_res)²)`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
 //! the default) or `w_h = w + w_res` (`"offset"`); the residual hydraulic aperture keeps the
-//! conductivity positive where the path is closed. The floor leaves an open crack's conductance
-//! alone (w_h − w = 0.007 w_res at w = 10 w_res) and keeps the slope dw_h/dw = ½ at w = 0; the
-//! offset raises the conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet
-//! opening. A floor without slope at w = 0 (w_h³ = w³ + w_res³, tried first) hides from Newton
-//! that opening a closed element lets fluid in, and the first step into a closed notch found no
-//! descent (docs/verification.md "M̃ vertex").
+//! conductivity positive where the path is closed. The floor is the offset near closure (to
+//! (w/w_res)²: the same Newton behaviour where elements open) and the opening itself a few
+//! w_res beyond (w_h − w = 1.2e-4 w_res at w = 3 w_res); the offset raises an open crack's
+//! conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet opening. Floors that
+//! leave the offset's slope at w = 0 (w_h³ = w³ + w_res³ with none, w + w_res e^(−w/(2 w_res))
+//! with half) made first steps into closed notches find no descent (docs/verification.md
+//! "M̃ vertex").
 //!
 //! With P1 pressure the element reduces to a conductance between its end nodes,
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
@@ -39,10 +40,12 @@ impl FractureFlow {
         let r = self.residual_aperture;
         match self.law {
             HydraulicAperture::Floor => {
-                // w_h = w + w_res e^(−w / 2w_res): w_res at w = 0, slope ½ there, w beyond a few w_res
-                let e = (-0.5 * w / r).exp();
+                // w_h = w + w_res e^(−(w/w_res)²): the offset's w_res + w near closure (to
+                // (w/w_res)²), the opening itself beyond a few w_res
+                let s = w / r;
+                let e = (-s * s).exp();
                 let wh = w + r * e;
-                (wh * wh * wh, 3.0 * wh * wh * (1.0 - 0.5 * e))
+                (wh * wh * wh, 3.0 * wh * wh * (1.0 - 2.0 * s * e))
             }
             HydraulicAperture::Offset => {
                 let wh = w + r;
