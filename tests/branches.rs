@@ -4,8 +4,11 @@
 //! Every interface point the crack passes goes from the elastic branch to softening and to fully
 //! broken, each change seen at a Newton iterate of some step; a point can jump from elastic to
 //! broken within one iteration, so the loading switches are at least the number of points that
-//! broke. Without friction there is no stick/slip branch. The history's per-step columns add up
-//! to the summary's totals.
+//! broke. That needs `solver.predictor = false`: the counts start at each solve's first iterate,
+//! and the predictor's guess (the extrapolation of the last two steps) can carry a point across
+//! a branch before it (75 switches for 77 broken points with it, 1 001 without; docs/verification.md
+//! "Branch switches"). Without friction there is no stick/slip branch. The history's per-step
+//! columns add up to the summary's totals.
 
 mod common;
 
@@ -19,6 +22,7 @@ fn a_propagating_crack_reports_its_loading_switches() {
             "time.end=4",
             "time.output_times=[4.0]",
             "verify.times=[4.0]",
+            "solver.predictor=false",
         ],
         "branches",
     );
