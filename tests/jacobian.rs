@@ -300,7 +300,7 @@ fn every_term_matches_finite_differences_p2() {
 }
 
 /// The cubic law with the residual aperture as an offset (`w_h = w + w_res`) instead of the
-/// default floor (`w_h = w + w_res e^(−(w/w_res)²)`), on the same state.
+/// default floor (`w_h = w + w_res e^(−(w/(3 w_res))²)`), on the same state.
 #[test]
 fn offset_hydraulic_aperture_matches_finite_differences() {
     check_with(

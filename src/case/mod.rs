@@ -499,9 +499,9 @@ pub enum ExchangeLaw {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HydraulicAperture {
-    /// `w_h = w + w_res e^(−(w/w_res)²)`: a floor, the offset's w_res + w near closure (so
-    /// Newton sees, as with the offset, that opening a closed element lets fluid in), the
-    /// opening itself a few w_res beyond (w_h − w = 1.2e-4 w_res at w = 3 w_res).
+    /// `w_h = w + w_res e^(−(w/(3 w_res))²)`: a floor, the offset's w_res + w up to a few w_res
+    /// (so Newton sees, as with the offset, that opening a closed element lets fluid in), the
+    /// opening itself beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res).
     #[default]
     Floor,
     /// `w_h = w + w_res` (before 2026-12-24, fourth session): biases the conductance of an open

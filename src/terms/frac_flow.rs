@@ -1,13 +1,13 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
-//! `w_h = w + w_res e^(−(w/w_res)²)`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
+//! `w_h = w + w_res e^(−(w/(3 w_res))²)`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
 //! the default) or `w_h = w + w_res` (`"offset"`); the residual hydraulic aperture keeps the
-//! conductivity positive where the path is closed. The floor is the offset near closure (to
-//! (w/w_res)²: the same Newton behaviour where elements open) and the opening itself a few
-//! w_res beyond (w_h − w = 1.2e-4 w_res at w = 3 w_res); the offset raises an open crack's
+//! conductivity positive where the path is closed. The floor is the offset up to a few w_res
+//! (to (w/(3 w_res))²: the same Newton behaviour where elements open) and the opening itself
+//! beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res); the offset raises an open crack's
 //! conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet opening. Floors that
-//! leave the offset's slope at w = 0 (w_h³ = w³ + w_res³ with none, w + w_res e^(−w/(2 w_res))
-//! with half) made first steps into closed notches find no descent (docs/verification.md
-//! "M̃ vertex").
+//! leave the offset sooner made Newton stall where elements open: w_h³ = w³ + w_res³ (no slope at
+//! w = 0) and w + w_res e^(−w/(2 w_res)) in first steps into closed notches, w + w_res
+//! e^(−(w/w_res)²) on the coarse free path at 0.45 s (docs/stability.md, fix 9).
 //!
 //! With P1 pressure the element reduces to a conductance between its end nodes,
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
@@ -22,6 +22,9 @@ use std::sync::Arc;
 
 use super::{effective_pressure, Cavitation, Ctx, InterfaceGeometry, Term};
 use crate::case::HydraulicAperture;
+
+/// Width, in w_res, of the band near closure where the floor follows the offset.
+pub const FLOOR_WIDTH: f64 = 3.0;
 
 pub struct FractureFlow {
     pub geo: Arc<InterfaceGeometry>,
@@ -40,12 +43,15 @@ impl FractureFlow {
         let r = self.residual_aperture;
         match self.law {
             HydraulicAperture::Floor => {
-                // w_h = w + w_res e^(−(w/w_res)²): the offset's w_res + w near closure (to
-                // (w/w_res)²), the opening itself beyond a few w_res
-                let s = w / r;
+                // w_h = w + w_res e^(−(w/3w_res)²): the offset's w_res + w up to a few w_res
+                // (to (w/3w_res)²), the opening itself beyond ten
+                let s = w / (FLOOR_WIDTH * r);
                 let e = (-s * s).exp();
                 let wh = w + r * e;
-                (wh * wh * wh, 3.0 * wh * wh * (1.0 - 2.0 * s * e))
+                (
+                    wh * wh * wh,
+                    3.0 * wh * wh * (1.0 - 2.0 * s * e / FLOOR_WIDTH),
+                )
             }
             HydraulicAperture::Offset => {
                 let wh = w + r;
