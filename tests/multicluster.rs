@@ -252,12 +252,12 @@ fn the_network_grows_with_the_pump_rate() {
 /// equal split so that every cluster is fed; poroelastic matrix with coupled leak-off and the
 /// pore pressure on the dry interfaces' faces): every cluster's fracture breaks beyond its 2 m
 /// notch into the fracturable zone (its half-length at least a quarter element past the notch;
-/// with the law on the total traction the middle one had not left its notch after 6 s, ≤ 2 m).
-/// Measured half-lengths 4.04, 2.82, 4.01 m with the cubic law's floor, 4.03, 3.07, 4.03 m with
-/// the offset (`fracture.hydraulic_aperture`): the same elements broke (network 6 m, 3 tensile
-/// failures), the middle half-length, which lies inside its element, moved by an eighth of one;
-/// the bound was half an element before the floor), the outer fractures mirror each other (within one
-/// element: the mesh is not exactly symmetric), the mass balance closes. The run itself checks
+/// with the law on the total traction the middle one had not left its notch after 6 s), the
+/// outer fractures mirror each other (within one element: the mesh is not exactly symmetric),
+/// the mass balance closes. Measured half-lengths 4.04, 2.82, 4.01 m with the cubic law's floor,
+/// 4.03, 3.07, 4.03 m with the offset (`fracture.hydraulic_aperture`): the same elements broke
+/// (network 6 m, 3 tensile failures) and the middle half-length, inside its element, moved by an
+/// eighth of one (the bound was half an element before the floor). The run itself checks
 /// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
 /// from the start they would leave their pressures floating (a singular first step).
 #[test]
