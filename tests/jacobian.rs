@@ -299,13 +299,13 @@ fn every_term_matches_finite_differences_p2() {
     check(2);
 }
 
-/// The cubic law with the residual aperture as an offset (`w_h = w + w_res`) instead of the
-/// default floor (`w_h = w + w_res e^(−(w/(3 w_res))²)`), on the same state.
+/// The cubic law with the residual aperture as a floor (`w_h = w + w_res e^(−(w/(3 w_res))²)`)
+/// instead of the default offset (`w_h = w + w_res`), on the same state.
 #[test]
-fn offset_hydraulic_aperture_matches_finite_differences() {
+fn floor_hydraulic_aperture_matches_finite_differences() {
     check_with(
         2,
-        &["mesh.refine=2", "fracture.hydraulic_aperture=\"offset\""],
+        &["mesh.refine=2", "fracture.hydraulic_aperture=\"floor\""],
     );
 }
 

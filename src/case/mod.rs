@@ -502,10 +502,11 @@ pub enum HydraulicAperture {
     /// `w_h = w + w_res e^(−(w/(3 w_res))²)`: a floor, the offset's w_res + w up to a few w_res
     /// (so Newton sees, as with the offset, that opening a closed element lets fluid in), the
     /// opening itself beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res).
-    #[default]
     Floor,
-    /// `w_h = w + w_res` (before 2026-12-24, fourth session): biases the conductance of an open
-    /// crack by 3 w_res/w (3 % at w = 100 µm, w_res = 1 µm).
+    /// `w_h = w + w_res` (the default): biases the conductance of an open crack by 3 w_res/w
+    /// (3 % at w = 100 µm, w_res = 1 µm). Still the default because the floor moves the
+    /// reorientation scene's turn (docs/stability.md, fix 9).
+    #[default]
     Offset,
 }
 
