@@ -251,13 +251,12 @@ fn the_network_grows_with_the_pump_rate() {
 /// Free paths (cases/multicluster_free.toml on its coarse mesh, h = 2 m, the first 6 s, with the
 /// equal split so that every cluster is fed; poroelastic matrix with coupled leak-off and the
 /// pore pressure on the dry interfaces' faces): every cluster's fracture breaks beyond its 2 m
-/// notch into the fracturable zone (its half-length at least a quarter element past the notch;
-/// with the law on the total traction the middle one had not left its notch after 6 s), the
-/// outer fractures mirror each other (within one element: the mesh is not exactly symmetric),
-/// the mass balance closes. Measured half-lengths 4.04, 2.82, 4.01 m with the cubic law's floor,
-/// 4.03, 3.07, 4.03 m with the offset (`fracture.hydraulic_aperture`): the same elements broke
-/// (network 6 m, 3 tensile failures) and the middle half-length, inside its element, moved by an
-/// eighth of one (the bound was half an element before the floor). The run itself checks
+/// notch into the fracturable zone (its broken tip at least half an element past the notch;
+/// measured half-lengths 4.03, 3.07, 4.03 m with the default cubic law, 4.04, 2.82, 4.01 m with
+/// `fracture.hydraulic_aperture = "floor"`, the same elements broken: the middle one lies inside
+/// its element; with the law on the total traction the middle one had not left its notch after
+/// 6 s), the outer fractures mirror each other (within one element: the mesh is not exactly
+/// symmetric), the mass balance closes. The run itself checks
 /// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
 /// from the start they would leave their pressures floating (a singular first step).
 #[test]
@@ -273,7 +272,7 @@ fn free_paths_from_three_clusters_break_out_of_their_notches() {
     let c = &r.summary.final_metrics.clusters;
     let half: Vec<f64> = c.iter().map(|c| c.half_length_m).collect();
     assert!(
-        half.iter().all(|&x| x >= 2.5),
+        half.iter().all(|&x| x >= 3.0),
         "half-lengths {half:?} (notches 2 m, h = 2 m)"
     );
     assert!(
