@@ -1,6 +1,6 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
-//! `w_h = w + w_res e^(−(w/(3 w_res))²)`, `w = <δ_n>` (`fracture.hydraulic_aperture = "floor"`,
-//! the default) or `w_h = w + w_res` (`"offset"`); the residual hydraulic aperture keeps the
+//! `w_h = w + w_res` (`fracture.hydraulic_aperture = "offset"`, the default) or
+//! `w_h = w + w_res e^(−(w/(3 w_res))²)` (`"floor"`), `w = <δ_n>`; the residual hydraulic aperture keeps the
 //! conductivity positive where the path is closed. The floor is the offset up to a few w_res
 //! (to (w/(3 w_res))²: the same Newton behaviour where elements open) and the opening itself
 //! beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res); the offset raises an open crack's
