@@ -630,7 +630,7 @@ impl Model {
             wet: vec![false; ne],
             mass: vec![[0.0; 2]; ne],
             t_wet: vec![f64::INFINITY; if has_pf { n_pnodes } else { 0 }],
-            t_leak: vec![0.0; if has_pf { n_pnodes } else { 0 }],
+            leak_paid: vec![[0.0; 2]; if has_pf { ne } else { 0 }],
             wet_cover: vec![[1.0, -1.0]; ne],
         };
         // pre-existing closed fractures: broken and dry from the start
@@ -780,7 +780,6 @@ impl Model {
                                 t_start * (dist_inj[p] / l0).clamp(0.0, 1.0).powi(2)
                             }
                         };
-                        hist0.t_leak[p] = t_start;
                     }
                 }
             }
@@ -1061,7 +1060,15 @@ impl Model {
                     geo: geo.clone(),
                     coefficient: case.leakoff.carter_coefficient,
                     closure_aperture: case.leakoff.closure_aperture.unwrap_or(w_res),
+                    profile: case.leakoff.wetting_profile,
+                    padj: Arc::new(padj.clone()),
                 };
+                // the notch's history before `time.start` is not part of this run's leak-off
+                for e in 0..hist0.wet.len() {
+                    if hist0.wet[e] {
+                        hist0.leak_paid[e] = lk.cumulative(e, case.time.start, &hist0.t_wet);
+                    }
+                }
                 terms.push(Box::new(lk.clone()));
                 leakoff = Some(lk);
             }

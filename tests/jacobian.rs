@@ -309,6 +309,72 @@ fn floor_hydraulic_aperture_matches_finite_differences() {
     );
 }
 
+/// Carter leak-off with the wetting time linear along each element
+/// (`leakoff.wetting_profile = "linear"`), on the rich state with wetting times that differ from
+/// node to node, every seventh node still dry (front elements, their far node extrapolated),
+/// half of each end's demand already paid, and a limiter wide enough that the openings visit its
+/// knee. The demand depends on the history only; the Jacobian is that of χ(w).
+#[test]
+fn linear_wetting_carter_leakoff_matches_finite_differences() {
+    let m = model(
+        2,
+        "",
+        &[
+            "mesh.refine=2",
+            "leakoff.wetting_profile=\"linear\"",
+            "leakoff.carter_coefficient=1e-4",
+            "leakoff.closure_aperture=5e-5",
+        ],
+    );
+    let (x, mut hist) = rich_state(&m);
+    hist.wet = vec![true; hist.wet.len()];
+    let n = hist.t_wet.len();
+    let t_wet: Vec<f64> = (0..n)
+        .map(|i| {
+            if i % 7 == 3 {
+                f64::INFINITY
+            } else {
+                0.3 + 0.65 * ((i * 37) % n) as f64 / n as f64
+            }
+        })
+        .collect();
+    hist.t_wet = t_wet.clone();
+    let lk = m.leakoff.as_ref().expect("Carter leak-off");
+    for e in 0..hist.wet.len() {
+        let v = lk.cumulative(e, 0.9, &t_wet);
+        hist.leak_paid[e] = [0.5 * v[0], 0.5 * v[1]];
+    }
+    // ends owing a demand in the knee of χ, and front elements (one end dry) owing one
+    let (mut knee, mut front) = (0, 0);
+    for e in 0..hist.wet.len() {
+        let d = lk.demand(e, 1.0, &t_wet, &hist.leak_paid);
+        let g = &m.geo.elems[e];
+        for i in 0..2 {
+            let w = m.geo.jump(e, i, &x)[1];
+            if d[i] > 0.0 && w > 0.0 && w < 5e-5 {
+                knee += 1;
+            }
+            if d[i] > 0.0 && !t_wet[g.pnodes[1 - i]].is_finite() {
+                front += 1;
+            }
+        }
+    }
+    assert!(knee > 0 && front > 0, "knee {knee}, front {front}");
+    let ctx = step_ctx(&m, &x, &hist, &t_wet);
+    let term = m
+        .terms
+        .iter()
+        .find(|t| t.name() == "carter_leakoff")
+        .expect("the Carter term");
+    let elems: Vec<usize> = (0..term.num_elements()).collect();
+    let err = fd_jacobian_error(term.as_ref(), &ctx, &elems, &m.var_scales());
+    println!("linear-profile Carter leak-off: max FD error {err:.2e}");
+    assert!(
+        err < 1e-6,
+        "Jacobian differs from finite differences by {err:.3e}"
+    );
+}
+
 /// The cohesive term with a viscous damage (`cohesive.viscosity`, here η = Δt: the damage goes
 /// half way to its rate-independent value), on the same state.
 #[test]

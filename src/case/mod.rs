@@ -510,6 +510,19 @@ pub enum HydraulicAperture {
     Offset,
 }
 
+/// How the Carter wetting time varies along an element (`leakoff.wetting_profile`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WettingProfile {
+    /// Each node's tributary length wetted at the node's time: the demand of the whole length
+    /// starts when the front reaches the node, at a rate unbounded at wetting.
+    #[default]
+    Nodal,
+    /// Linear between the end nodes' times, integrated exactly; the front element's far node
+    /// extrapolated from the element behind. The demand at a node's wetting is finite.
+    Linear,
+}
+
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum NotchExposure {
@@ -537,6 +550,11 @@ pub struct Leakoff {
     /// early time).
     #[serde(default)]
     pub notch_exposure: NotchExposure,
+    /// How the Carter wetting time varies along an element: `"nodal"` (default: each node's
+    /// tributary length wetted at the node's time) or `"linear"` (linear between the end nodes'
+    /// times, integrated exactly; see `terms::leakoff`).
+    #[serde(default)]
+    pub wetting_profile: WettingProfile,
     /// Coupled leak-off: exchange coefficient λ (m/(Pa·s)) of q_L = λ (p_f − p_m) per unit length
     /// of wetted fracture (both faces). Default: 100 k/(μ h_f), large enough that p_m follows p_f
     /// on the wetted faces.

@@ -550,6 +550,11 @@ impl Simulation {
             ),
             ("interface elements", s.hist.wet.len(), h.wet.len()),
             ("pressure nodes", s.hist.t_wet.len(), h.t_wet.len()),
+            (
+                "leak-off entries (older checkpoints have none)",
+                s.hist.leak_paid.len(),
+                h.leak_paid.len(),
+            ),
             ("fluid storage entries", s.hist.mass.len(), h.mass.len()),
         ];
         for (what, got, want) in sizes {
@@ -802,9 +807,8 @@ impl Simulation {
             }
             let p = x[base + k];
             let tw = self.hist.t_wet.get(k).copied().unwrap_or(f64::INFINITY);
-            let tl = self.hist.t_leak.get(k).copied().unwrap_or(f64::INFINITY);
             eprintln!(
-                "      row p{k}: |R|={r:.3e} p={p:.6e} active={} t_wet={tw:.6e} t_leak={tl:.6e}{info}",
+                "      row p{k}: |R|={r:.3e} p={p:.6e} active={} t_wet={tw:.6e}{info}",
                 self.pnode_active.get(k).copied().unwrap_or(true)
             );
         }
@@ -1682,7 +1686,6 @@ impl Simulation {
                     1.0
                 };
                 self.hist.t_wet[i] = self.t + f * dt;
-                self.hist.t_leak[i] = self.hist.t_wet[i];
             }
         }
         (grew, front_new)
@@ -1770,20 +1773,13 @@ impl Simulation {
         }
         // Leak-off of the step (with the wetting state the residual used).
         if let Some(lk) = &self.model.leakoff {
+            // each end pays the fraction χ of what it owes (the rest stays owed)
             for e in 0..self.hist.wet.len() {
                 if self.hist.wet[e] {
-                    let v = lk.volume(e, t_new, &self.hist.t_wet, &self.hist.t_leak, &x);
+                    let v = lk.volume(e, t_new, &self.hist.t_wet, &self.hist.leak_paid, &x);
                     self.leaked += v[0] + v[1];
-                }
-            }
-            // advance each node's leak-off clock by the fraction that leaked (the rest is owed)
-            let chi = lk.node_chi(&x);
-            for i in 0..self.hist.t_wet.len() {
-                let tz = self.hist.t_wet[i];
-                if tz < t_new {
-                    let c = (self.hist.t_leak[i] - tz).max(0.0).sqrt();
-                    let cn = c + chi[i] * ((t_new - tz).sqrt() - c);
-                    self.hist.t_leak[i] = tz + cn * cn;
+                    self.hist.leak_paid[e][0] += v[0];
+                    self.hist.leak_paid[e][1] += v[1];
                 }
             }
         }
@@ -2099,13 +2095,13 @@ impl Simulation {
         let Some(lk) = &self.model.leakoff else {
             return 0.0;
         };
-        let from = vec![self.model.case.time.start; self.hist.t_wet.len()];
+        let t0 = self.model.case.time.start;
+        let tw = &self.hist.t_wet;
         (0..self.hist.wet.len())
             .filter(|&e| self.hist.wet[e])
             .map(|e| {
-                lk.demand(e, self.t, &self.hist.t_wet, &from)
-                    .iter()
-                    .sum::<f64>()
+                let (a, b) = (lk.cumulative(e, self.t, tw), lk.cumulative(e, t0, tw));
+                a[0] + a[1] - b[0] - b[1]
             })
             .sum()
     }

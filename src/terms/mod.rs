@@ -123,8 +123,9 @@ pub struct History {
     pub mass: Vec<[f64; 2]>,
     /// Time at which each pressure node was first wetted (Carter t0), +∞ while dry.
     pub t_wet: Vec<f64>,
-    /// Time up to which each pressure node's leak-off has been counted.
-    pub t_leak: Vec<f64>,
+    /// Carter volume each interface element end has leaked so far (m²; [`leakoff`]).
+    #[serde(default)]
+    pub leak_paid: Vec<[f64; 2]>,
     /// Part `[lo, hi]` of each interface element (in the element coordinate ξ ∈ [−1, 1], from
     /// `a` to `b`) the fluid pressure acts on during the current Newton iterate: the damaged
     /// part, with the front located inside the element where the interpolated jump reaches the
