@@ -983,7 +983,7 @@ impl Model {
                 p_ref,
                 cavitation,
             };
-            let w_res = case.fracture.residual_aperture.unwrap_or(1e-6);
+            let w_res = case.fracture.w_res();
             terms.push(Box::new(FracturePressure {
                 geo: geo.clone(),
                 perforated: perforated.clone(),

@@ -453,6 +453,9 @@ pub struct Cohesive {
     pub effective_stress: Option<bool>,
 }
 
+/// Default residual hydraulic aperture w_res (m), `fracture.residual_aperture`.
+pub const DEFAULT_RESIDUAL_APERTURE: f64 = 1e-6;
+
 #[derive(Clone, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Fracture {
@@ -461,7 +464,8 @@ pub struct Fracture {
     #[serde(default)]
     pub initial_length: f64,
     /// Residual hydraulic aperture w_res (m): the conductivity of closed or intact parts of a
-    /// path. How it combines with the opening: `hydraulic_aperture`.
+    /// path. How it combines with the opening: `hydraulic_aperture`. Default
+    /// [`DEFAULT_RESIDUAL_APERTURE`]; read it with [`Fracture::w_res`].
     pub residual_aperture: Option<f64>,
     /// The hydraulic aperture w_h of the cubic law from the opening w and `residual_aperture`.
     #[serde(default)]
@@ -471,6 +475,13 @@ pub struct Fracture {
     /// contact and shear by friction only (`cohesive.friction_angle_deg`).
     #[serde(default)]
     pub broken_paths: Vec<String>,
+}
+
+impl Fracture {
+    /// The residual hydraulic aperture w_res (m), the default where the case gives none.
+    pub fn w_res(&self) -> f64 {
+        self.residual_aperture.unwrap_or(DEFAULT_RESIDUAL_APERTURE)
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]

@@ -855,7 +855,7 @@ impl Simulation {
         // the wet interface point whose opening the direction changes most against its own
         let mut full = x.to_vec();
         self.add_step(&mut full, dx, 1.0);
-        let w_res = self.model.case.fracture.residual_aperture.unwrap_or(1e-6);
+        let w_res = self.model.case.fracture.w_res();
         let mut big = (0.0, 0, 0, 0.0, 0.0);
         for e in 0..self.model.geo.elems.len() {
             if !self.active.get(e).copied().unwrap_or(false) {
