@@ -117,7 +117,7 @@ pub struct Model {
     /// network (m).
     pub dist_inj: Vec<f64>,
     /// Pressure-node adjacency: (neighbour, element).
-    pub padj: Vec<Vec<(usize, usize)>>,
+    pub padj: Arc<Vec<Vec<(usize, usize)>>>,
     /// Explicit stability limit h_min / c_p (s).
     pub dt_crit: f64,
     pub h_frac: f64,
@@ -489,6 +489,8 @@ impl Model {
             padj[ie.pnodes[0]].push((ie.pnodes[1], e));
             padj[ie.pnodes[1]].push((ie.pnodes[0], e));
         }
+        // shared with the Carter term (the front element's extrapolation)
+        let padj = Arc::new(padj);
         // the injection points: `[injection]`, or the clusters of `[wellbore]` in wellbore order
         let mut sources: Vec<(String, usize, String)> = Vec::new(); // (name, base node, key)
         if let Some(inj) = &case.injection {
@@ -1061,7 +1063,7 @@ impl Model {
                     coefficient: case.leakoff.carter_coefficient,
                     closure_aperture: case.leakoff.closure_aperture.unwrap_or(w_res),
                     profile: case.leakoff.wetting_profile,
-                    padj: Arc::new(padj.clone()),
+                    padj: padj.clone(),
                 };
                 // the notch's history before `time.start` is not part of this run's leak-off
                 for e in 0..hist0.wet.len() {

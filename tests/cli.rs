@@ -123,7 +123,8 @@ fn kgd_leakoff_verifies_at_the_shipped_resolution() {
 /// the viscous tip at l / h = 39 and the leak-off limiter's band w_c / w0 = 11 %,
 /// docs/verification.md; -1.2 % at 100 s), so verify reports a miss (exit 1) and the opening is
 /// held to 5 %, the measured error with a margin for step scatter (the offset law fails it).
-/// At every step from 1.5 s the cohesive tip follows the leak-off balance: the volume balance gives l_bal = Q0 sqrt(t) / (pi C') (1 - eta) with eta the fraction
+/// At every step from 1.5 s the cohesive tip follows the leak-off balance: the volume balance
+/// gives l_bal = Q0 sqrt(t) / (pi C') (1 - eta) with eta the fraction
 /// of the injection the fracture stores (the leak-off vertex has eta -> 0); the tip (the farthest
 /// damaged Lobatto point) is quantised to half an element, so it lies within an element of l_bal:
 /// on the 100 s run between 0.39 elements ahead and 0.46 behind (with the default leak-off limiter

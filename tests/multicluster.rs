@@ -256,9 +256,9 @@ fn the_network_grows_with_the_pump_rate() {
 /// `fracture.hydraulic_aperture = "floor"`, the same elements broken: the middle one lies inside
 /// its element; with the law on the total traction the middle one had not left its notch after
 /// 6 s), the outer fractures mirror each other (within one element: the mesh is not exactly
-/// symmetric), the mass balance closes. The run itself checks
-/// that the unused notch lines inside the zone stay dry until the fluid reaches them: assembled
-/// from the start they would leave their pressures floating (a singular first step).
+/// symmetric), the mass balance closes. The run itself checks that the unused notch lines inside
+/// the zone stay dry until the fluid reaches them: assembled from the start they would leave their
+/// pressures floating (a singular first step).
 #[test]
 fn free_paths_from_three_clusters_break_out_of_their_notches() {
     let r = run_free(

@@ -1,13 +1,13 @@
 //! Cubic-law flow along wetted interfaces: `∫ (w_h³ / 12μ) ∂p/∂s ∂N_i/∂s ds` with P1 pressure,
 //! `w_h = w + w_res` (`fracture.hydraulic_aperture = "offset"`, the default) or
-//! `w_h = w + w_res e^(−(w/(3 w_res))²)` (`"floor"`), `w = <δ_n>`; the residual hydraulic aperture keeps the
-//! conductivity positive where the path is closed. The floor is the offset up to a few w_res
-//! (to (w/(3 w_res))²: the same Newton behaviour where elements open) and the opening itself
-//! beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res); the offset raises an open crack's
-//! conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet opening. Floors that
-//! leave the offset sooner made Newton stall where elements open: w_h³ = w³ + w_res³ (no slope at
-//! w = 0) and w + w_res e^(−w/(2 w_res)) in first steps into closed notches, w + w_res
-//! e^(−(w/w_res)²) on the coarse free path at 0.45 s (docs/stability.md, fix 9).
+//! `w_h = w + w_res e^(−(w/(3 w_res))²)` (`"floor"`), `w = <δ_n>`; the residual hydraulic
+//! aperture keeps the conductivity positive where the path is closed. The floor is the offset up
+//! to a few w_res (to (w/(3 w_res))²: the same Newton behaviour where elements open) and the
+//! opening itself beyond ten (w_h − w = 1.5e-5 w_res at w = 10 w_res); the offset raises an open
+//! crack's conductance by 3 w_res/w, which cost the M̃ vertex 2 % of its inlet opening. Floors
+//! that leave the offset sooner made Newton stall where elements open: w_h³ = w³ + w_res³ (no
+//! slope at w = 0) and w + w_res e^(−w/(2 w_res)) in first steps into closed notches,
+//! w + w_res e^(−(w/w_res)²) on the coarse free path at 0.45 s (docs/stability.md, fix 9).
 //!
 //! With P1 pressure the element reduces to a conductance between its end nodes,
 //! `q = G (p_a − p_b)`, `G = (1/L²) Σ_k W_k w_h,k³ / (12μ)`; `q` leaves node a and enters b.
