@@ -7,7 +7,7 @@
 //! # File
 //! A MessagePack document (self-describing, field names stored; any MessagePack reader, e.g.
 //! Python's `msgpack`, opens it) holding:
-//! - `format` = `"monofrac-checkpoint"` and `version` (refused if unknown),
+//! - `format` = `"monofrac-checkpoint"` and `version` (refused if unknown; see [`VERSION`]),
 //! - the case as TOML text (after `--set`, mesh path absolute), re-validated on restart,
 //! - [`SimState`]: unknowns of this and the previous step, the history variables (damage,
 //!   loading ratio, failure mode, wetting and leak-off times, stored fluid), time, step sizes,
@@ -27,7 +27,18 @@ use crate::case::Case;
 use crate::solve::SimState;
 
 const FORMAT: &str = "monofrac-checkpoint";
-const VERSION: u32 = 1;
+/// Version written. History of the format:
+/// - 1 (2026-12-15): the first;
+/// - 2 (2026-12-24): Carter leak-off keeps the volume paid per interface element end
+///   (`leak_paid`) instead of a clock per pressure node. Version-1 files written before that
+///   change have no such entries: they restart a case without Carter leak-off (the entries
+///   start at zero, which is what such a run holds), and are refused, with a message naming
+///   the change, for a case with it (the old clocks do not convert exactly). Version-1 files
+///   written after it (it came before the version was raised) carry the entries and restart
+///   as version 2.
+pub const VERSION: u32 = 2;
+/// Oldest version read.
+const OLDEST: u32 = 1;
 
 /// State of the run loop (besides the simulation) needed to continue its output.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
@@ -119,12 +130,13 @@ impl Checkpoint {
                 c.format
             ));
         }
-        if c.version != VERSION {
+        if !(OLDEST..=VERSION).contains(&c.version) {
             return Err(format!(
-                "{}: checkpoint version {} (monofrac {}); this monofrac reads version {VERSION}",
+                "{}: checkpoint version {} (written by monofrac {}); this monofrac ({}) reads versions {OLDEST} to {VERSION}",
                 path.display(),
                 c.version,
-                c.monofrac_version
+                c.monofrac_version,
+                env!("CARGO_PKG_VERSION")
             ));
         }
         Ok(c)

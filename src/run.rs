@@ -460,8 +460,14 @@ fn run_inner(
             (hist, fields)
         }
         Some((ck_path, ck)) => {
-            sim.restore(ck.sim)
-                .map_err(|e| RunError::Input(format!("{}: {e}", ck_path.display())))?;
+            sim.restore(ck.sim).map_err(|e| {
+                RunError::Input(format!(
+                    "{}: {e} (written by monofrac {}, checkpoint version {})",
+                    ck_path.display(),
+                    ck.monofrac_version,
+                    ck.version
+                ))
+            })?;
             let r = ck.run;
             snapshots = r.snapshots;
             for (s, p) in snapshots.iter_mut().zip(r.snapshot_profiles) {

@@ -324,3 +324,69 @@ fn a_failed_step_leaves_a_checkpoint_to_continue_from() {
         serde_json::from_str(&std::fs::read_to_string(a.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["status"], "completed");
 }
+
+/// Checkpoint versions (`monofrac::checkpoint::VERSION`): a version-1 file from before the Carter
+/// leak-off state became the volume paid per element end has no leak-off entries. A case without
+/// Carter leak-off continues from it and repeats the uninterrupted run (its entries are zero
+/// there); a case with it is refused in one line naming the change; a version this monofrac does
+/// not know is refused in one line naming both versions.
+#[test]
+fn older_and_unknown_checkpoint_versions() {
+    use monofrac::checkpoint::{Checkpoint, VERSION};
+    let d = tmp("versions");
+    let refused = |ck: &Path, what: &str| {
+        let o = restart(ck, &d.join("refused"), &[]);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(e.trim().lines().count(), 1, "{e}");
+        assert!(e.contains(ck.to_str().unwrap()) && e.contains(what), "{e}");
+    };
+    let sets = [
+        "time.end=1.0",
+        "time.output_times=[0.5, 1.0]",
+        "verify.times=[1.0]",
+    ];
+    for carter in [false, true] {
+        let a = d.join(if carter { "carter" } else { "plain" });
+        let mut s = sets.to_vec();
+        if carter {
+            s.extend([
+                "leakoff.model=\"carter\"",
+                "leakoff.carter_coefficient=3e-6",
+            ]);
+        }
+        ok(&run(
+            "cases/kgd_toughness.toml",
+            &a,
+            &s,
+            &["--checkpoint-every", "7"],
+        ));
+        let mut c = Checkpoint::read(&a.join("checkpoints/step_14.ckpt")).unwrap();
+        assert_eq!(c.version, VERSION);
+        assert!(
+            !c.sim.hist.leak_paid.is_empty(),
+            "the entries exist in any case with p_f"
+        );
+        // what a version-1 file of before the change holds
+        c.version = 1;
+        c.sim.hist.leak_paid.clear();
+        let old = d.join(format!("old_{carter}.ckpt"));
+        c.write(&old).unwrap();
+        if carter {
+            refused(&old, "Carter leak-off in the format before 2026-12-24");
+        } else {
+            let b = d.join("plain_restarted");
+            ok(&restart(&old, &b, &[]));
+            assert_same_history(&a, &b, c.sim.t);
+            c.version = VERSION + 1;
+            let new = d.join("newer.ckpt");
+            c.write(&new).unwrap();
+            refused(&new, &format!("checkpoint version {}", VERSION + 1));
+        }
+    }
+}

@@ -537,9 +537,22 @@ impl Simulation {
     }
 
     /// Continues from a saved state; refuses one whose sizes do not fit this model.
-    pub fn restore(&mut self, s: SimState) -> Result<(), String> {
+    pub fn restore(&mut self, mut s: SimState) -> Result<(), String> {
         let n = self.x.len();
         let h = &self.hist;
+        // Checkpoints from before the Carter state became the paid volume per element end
+        // (checkpoint version 1) have no entries: zero is the state of a run without Carter
+        // leak-off; the old per-node clocks of a run with it do not convert.
+        if s.hist.leak_paid.is_empty() && !h.leak_paid.is_empty() {
+            if self.model.leakoff.is_some() {
+                return Err("the checkpoint holds Carter leak-off in the format before \
+                     2026-12-24 (a clock per pressure node); this \
+                     monofrac keeps the volume paid per element end: continue it with the \
+                     monofrac that wrote it, or run the case again from the start"
+                    .into());
+            }
+            s.hist.leak_paid = vec![[0.0; 2]; h.leak_paid.len()];
+        }
         let sizes = [
             ("unknowns", s.x.len(), n),
             ("previous unknowns", s.x_prev.len(), n),
@@ -551,7 +564,7 @@ impl Simulation {
             ("interface elements", s.hist.wet.len(), h.wet.len()),
             ("pressure nodes", s.hist.t_wet.len(), h.t_wet.len()),
             (
-                "leak-off entries (older checkpoints have none)",
+                "leak-off entries",
                 s.hist.leak_paid.len(),
                 h.leak_paid.len(),
             ),
