@@ -4,6 +4,9 @@
 //! the comparison `times`). At each time the half-length ℓ, the opening at the injection point
 //! w0 and the net pressure at the injection point p0 are compared with the KGD vertex solution
 //! ([`crate::analytic::kgd`]); the relative error is `|numeric − analytic| / analytic`.
+//! `solution = "sneddon"` is the static check of elasticity and the face load: a notch that
+//! cannot grow, filled with the injected volume Q0 t, against Sneddon's pressurised crack
+//! ([`sneddon_reference`]).
 //! Targets (issue #2): ≤ 1 % in ℓ and w0, ≤ 3 % in p0. Which length is compared is explained in
 //! [`crate::metrics`]: the LEFM-equivalent length `4V/(πw0)` for the K vertex, the cohesive tip
 //! for the M vertex.
@@ -13,6 +16,7 @@ use std::path::Path;
 use crate::analytic::kgd::{
     KgdParams, MT_VERTEX_OPENING_COEFFICIENT, MT_VERTEX_PRESSURE_COEFFICIENT,
 };
+use crate::analytic::sneddon;
 use crate::case::Case;
 use crate::output::plot::{line_plot, PlotSpec, Series, SeriesStyle};
 use crate::run::{run_loaded, RunOptions, Snapshot};
@@ -80,6 +84,18 @@ pub fn reference(solution: &str, p: &KgdParams, c_prime: f64, t: f64) -> Result<
     }
 }
 
+/// Sneddon's pressurised crack holding the injected volume V = Q0 t (both wings; the notch
+/// starts closed and the fluid is incompressible or nearly so): (ℓ, w0, p0) =
+/// (`notch`, 2V/(π a), V E'/(2π a²)), with a = `crack`, the crack as the mesh holds it (the
+/// farthest broken point: the notch ends at the last node before `fracture.initial_length`),
+/// so that w0 and p0 measure elasticity and the face load alone and ℓ shows both the meshed
+/// notch and that it did not grow. `NaN` when `crack` ≤ 0.
+pub fn sneddon_reference(p: &KgdParams, notch: f64, crack: f64, t: f64) -> [f64; 3] {
+    let v = p.q0 * t;
+    let pn = sneddon::pressure_for_volume(v, crack, p.e_prime);
+    [notch, sneddon::max_opening(pn, crack, p.e_prime), pn]
+}
+
 /// Which computed length a solution's half-length is compared with: the LEFM-equivalent length
 /// 4V/(π w0) for the K vertex, where the injected volume fixes V and elasticity sets the length
 /// (uniform pressure, elliptic opening); the cohesive tip (the farthest damaged point) otherwise.
@@ -109,7 +125,11 @@ pub fn compare(case: &Case, snaps: &[Snapshot]) -> Result<Vec<VerifyRow>, String
             s.metrics.tip_length_m
         };
         let num = [len, s.metrics.inlet_aperture_m, s.metrics.net_pressure_pa];
-        let ana = reference(&v.solution, &p, 2.0 * case.leakoff.carter_coefficient, t)?;
+        let ana = if v.solution == "sneddon" {
+            sneddon_reference(&p, case.fracture.initial_length, s.metrics.tip_length_m, t)
+        } else {
+            reference(&v.solution, &p, 2.0 * case.leakoff.carter_coefficient, t)?
+        };
         // NaN where the solution has no reference for the metric
         let err = [0, 1, 2].map(|i| (num[i] - ana[i]).abs() / ana[i].abs());
         rows.push(VerifyRow {
@@ -135,6 +155,7 @@ pub fn profile_figure(case: &Case, snaps: &[Snapshot], path: &Path) -> Result<()
             "kgd_toughness" => "Aperture: computed (lines) and K vertex (dashed)",
             "kgd_leakoff_toughness" => "Aperture: computed (lines) and K~ vertex (dashed)",
             "kgd_viscosity" => "Aperture: computed (lines) and M vertex (dashed)",
+            "sneddon" => "Aperture: computed (lines) and Sneddon (dashed)",
             _ => "Aperture: computed (the M~ vertex profile is not kept)",
         },
         "distance from the injection point (m)",
@@ -156,6 +177,11 @@ pub fn profile_figure(case: &Case, snaps: &[Snapshot], path: &Path) -> Result<()
                 Some(p.kt_vertex_opening(2.0 * case.leakoff.carter_coefficient, x, t))
             }
             "kgd_viscosity" => Some(p.m_vertex_opening(x, t)),
+            "sneddon" => {
+                let a = s.metrics.tip_length_m;
+                let pn = sneddon::pressure_for_volume(p.q0 * t, a, p.e_prime);
+                Some(sneddon::opening(pn, a, p.e_prime, x))
+            }
             _ => None,
         };
         let ana: Option<Vec<(f64, f64)>> = (0..=400)
@@ -265,6 +291,7 @@ pub fn verify_command(
 ) -> Result<(), (i32, String)> {
     let list: Vec<&str> = match which {
         "kgd" => vec!["kgd_toughness", "kgd_viscosity"],
+        "sneddon" => vec!["sneddon"],
         "kgd-toughness" | "kgd_toughness" => vec!["kgd_toughness"],
         "kgd-free" | "kgd_free" => vec!["kgd_free"],
         "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
@@ -295,7 +322,7 @@ pub fn verify_command(
             return Err((
                 2,
                 format!(
-                    "unknown verification '{other}' (expected kgd, kgd-toughness, kgd-free, kgd-viscosity, kgd-leakoff, kgd-leakoff-viscosity, reorientation, terzaghi, mandel, poro)"
+                    "unknown verification '{other}' (expected sneddon, kgd, kgd-toughness, kgd-free, kgd-viscosity, kgd-leakoff, kgd-leakoff-viscosity, reorientation, terzaghi, mandel, poro)"
                 ),
             ));
         }
@@ -320,15 +347,23 @@ pub fn verify_command(
             .map_err(|e| (1, format!("{}: {e}", path.display())))?;
         let p = kgd_params(&case).map_err(|e| (2, e))?;
         let maxe = max_errors(&rows);
+        let sneddon = case
+            .verify
+            .as_ref()
+            .is_some_and(|v| v.solution == "sneddon");
         println!(
-            "\n## {name} ({})  K_m = {:.3}, {} steps, {} Newton iterations, {:.2} s",
+            "\n## {name} ({}){}, {} steps, {} Newton iterations, {:.2} s",
             case.title,
-            p.k_m(),
+            if sneddon {
+                String::new()
+            } else {
+                format!("  K_m = {:.3}", p.k_m())
+            },
             res.summary.counters.steps,
             res.summary.counters.newton_iterations,
             res.summary.wall_time_s
         );
-        if let Some(c) = &res.summary.cohesive {
+        if let Some(c) = res.summary.cohesive.as_ref().filter(|_| !sneddon) {
             println!(
                 "process zone: l_cz = {:.4} m = {:.1} interface elements (estimate), {} elements measured",
                 c.process_zone_length_m, c.process_zone_elements_estimate, c.process_zone_elements_measured
@@ -336,7 +371,9 @@ pub fn verify_command(
         }
         println!(
             "length compared: {}",
-            if case
+            if sneddon {
+                "the notch (fracture.initial_length) with the crack as meshed, the farthest broken point; w0 and p0 against Sneddon for that crack and the injected volume"
+            } else if case
                 .verify
                 .as_ref()
                 .is_some_and(|v| compares_equivalent_length(&v.solution))

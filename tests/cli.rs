@@ -857,3 +857,56 @@ fn an_interrupted_sweep_continues_its_point_from_the_checkpoint() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// `monofrac verify sneddon`: the static notch of `cases/sneddon.toml` against Sneddon's
+/// pressurised crack, on its mesh (h = 0.1 m, ℓ/h = 24) and on the rung at h = 0.2 m. Analysis:
+/// P2 elements at an unenriched square-root tip converge in energy as h^½, so the compliance of
+/// the crack, and with it the inlet pressure at a given volume and the inlet opening, as h
+/// (measured 0.78 / 0.37 % at h = 0.1 m, 1.56 / 0.76 % at 0.2 m, 0.42 / 0.19 % at 0.05 m:
+/// docs/verification.md "Sneddon"). Asserted: the discrete crack is the stiffer one (errors
+/// positive), p0 within 1 % and w0 within 0.5 % at h = 0.1 m (the measured constant, with 25 %
+/// for the step-to-step scatter), and an observed order in h of at least 0.8 in both. The
+/// length is the meshed notch exactly (the path never fails).
+#[test]
+fn sneddon_crack_converges_at_first_order() {
+    let out = tmp("sneddon");
+    let errs = |mesh: Option<&str>, dir: &Path| {
+        let mut args = vec!["verify", "sneddon", "--out", dir.to_str().unwrap()];
+        let set;
+        if let Some(m) = mesh {
+            set = format!("mesh.file=\"../meshes/{m}\"");
+            args.extend(["--set", &set]);
+        }
+        let o = monofrac(&args);
+        assert!(o.status.success(), "verify sneddon failed: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join("sneddon/verification.json")).unwrap(),
+        )
+        .unwrap();
+        let r = &v.as_array().unwrap()[1];
+        let f = |k: &str, i: usize| r[k][i].as_f64().unwrap();
+        assert!(
+            (f("numeric", 0) - 2.4).abs() < 1e-4,
+            "the notch grew or moved: {r}"
+        );
+        // signed errors of w0 and p0
+        [1, 2].map(|i| f("numeric", i) / f("analytic", i) - 1.0)
+    };
+    let fine = errs(None, &out.join("h01"));
+    let coarse = errs(Some("kgd_half_gr025_h02.msh"), &out.join("h02"));
+    assert!(
+        fine[0] > 0.0 && fine[1] > 0.0,
+        "the crack is not the stiffer: {fine:?}"
+    );
+    assert!(
+        fine[0] <= 0.005 && fine[1] <= 0.01,
+        "h = 0.1 m: w0, p0 errors {fine:?}"
+    );
+    for i in 0..2 {
+        let order = (coarse[i] / fine[i]).log2();
+        assert!(
+            order >= 0.8,
+            "order {order} (errors {coarse:?} at h = 0.2, {fine:?} at 0.1)"
+        );
+    }
+}

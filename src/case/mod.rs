@@ -745,7 +745,8 @@ impl Default for Output {
 }
 
 /// Analytic solutions a case's `[verify]` may name.
-pub const VERIFY_SOLUTIONS: [&str; 6] = [
+pub const VERIFY_SOLUTIONS: [&str; 7] = [
+    "sneddon",
     "kgd_toughness",
     "kgd_viscosity",
     "kgd_leakoff_toughness",
