@@ -1,10 +1,57 @@
-//! Links the system PETSc when the `petsc` feature is on; does nothing otherwise, so the default
-//! build needs only cargo.
+//! Links the system PETSc when the `petsc` feature is on, and names the build: the environment
+//! variable `MONOFRAC_BUILD` = `<version> (git <commit>)`, with `+changes` when the sources of
+//! the binary (src/, Cargo.toml, Cargo.lock, build.rs) differ from that commit, or the version
+//! alone outside a git checkout (or without git). The default build needs only cargo.
+
+use std::process::Command;
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    build_name();
     #[cfg(feature = "petsc")]
     petsc();
+}
+
+/// Output of `git ARGS` in the package directory, trimmed; None if git fails or is missing.
+fn git(args: &[&str]) -> Option<String> {
+    let o = Command::new("git").args(args).output().ok()?;
+    o.status
+        .success()
+        .then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
+}
+
+fn build_name() {
+    let version = std::env::var("CARGO_PKG_VERSION").unwrap_or_default();
+    let name = match git(&["rev-parse", "--short=12", "HEAD"]) {
+        Some(commit) => {
+            // rerun when HEAD moves or the index or the binary's sources change
+            if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
+                for f in ["HEAD", "index", "refs", "packed-refs"] {
+                    println!("cargo:rerun-if-changed={dir}/{f}");
+                }
+            }
+            for f in ["src", "Cargo.toml", "Cargo.lock"] {
+                println!("cargo:rerun-if-changed={f}");
+            }
+            let changed = git(&[
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                "src",
+                "Cargo.toml",
+                "Cargo.lock",
+                "build.rs",
+            ])
+            .is_some_and(|s| !s.is_empty());
+            format!(
+                "{version} (git {commit}{})",
+                if changed { "+changes" } else { "" }
+            )
+        }
+        None => version,
+    };
+    println!("cargo:rustc-env=MONOFRAC_BUILD={name}");
 }
 
 #[cfg(feature = "petsc")]

@@ -88,7 +88,7 @@ impl Checkpoint {
         Ok(Checkpoint {
             format: FORMAT.into(),
             version: VERSION,
-            monofrac_version: env!("CARGO_PKG_VERSION").into(),
+            monofrac_version: crate::BUILD.into(),
             case_path: case_path.to_path_buf(),
             case_toml,
             sim,
@@ -136,7 +136,7 @@ impl Checkpoint {
                 path.display(),
                 c.version,
                 c.monofrac_version,
-                env!("CARGO_PKG_VERSION")
+                crate::BUILD
             ));
         }
         Ok(c)

@@ -45,6 +45,10 @@
 // must also reject NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
+/// The build: `<version> (git <commit>)`, `+changes` when the binary's sources differ from that
+/// commit (build.rs). Written to summary.json and checkpoints, printed by `--version`.
+pub const BUILD: &str = env!("MONOFRAC_BUILD");
+
 pub mod analytic;
 pub mod assembly;
 pub mod case;

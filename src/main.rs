@@ -11,7 +11,7 @@ use clap::{Parser, Subcommand};
 #[derive(Parser)]
 #[command(
     name = "monofrac",
-    version,
+    version = monofrac::BUILD,
     about = "Implicit, monolithic 2D hydro-mechanical simulator of hydraulic fracturing"
 )]
 struct Cli {

@@ -789,7 +789,7 @@ fn build_summary(
             "completed".into()
         },
         error: failure,
-        monofrac_version: env!("CARGO_PKG_VERSION"),
+        monofrac_version: crate::BUILD,
         solver: sim.solver.name().to_string(),
         fields: m.physics.fields.clone(),
         terms: m.physics.terms.clone(),

@@ -893,6 +893,11 @@ fn sneddon_crack_converges_at_first_order() {
         [1, 2].map(|i| f("numeric", i) / f("analytic", i) - 1.0)
     };
     let fine = errs(None, &out.join("h01"));
+    // the summary names the build that made it
+    assert_eq!(
+        summary(&out.join("h01/sneddon"))["monofrac_version"],
+        monofrac::BUILD
+    );
     let coarse = errs(Some("kgd_half_gr025_h02.msh"), &out.join("h02"));
     assert!(
         fine[0] > 0.0 && fine[1] > 0.0,
@@ -908,5 +913,22 @@ fn sneddon_crack_converges_at_first_order() {
             order >= 0.8,
             "order {order} (errors {coarse:?} at h = 0.2, {fine:?} at 0.1)"
         );
+    }
+}
+
+/// `--version` names the build: the crate version and, in a git checkout, the commit
+/// (`+changes` when the binary's sources differ from it; build.rs).
+#[test]
+fn version_names_the_build() {
+    let o = monofrac(&["--version"]);
+    assert!(o.status.success());
+    let v = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    assert_eq!(v, format!("monofrac {}", monofrac::BUILD));
+    assert!(
+        monofrac::BUILD.starts_with(env!("CARGO_PKG_VERSION")),
+        "{v}"
+    );
+    if root().join(".git").exists() {
+        assert!(monofrac::BUILD.contains(" (git "), "{v}");
     }
 }
