@@ -179,7 +179,7 @@ pub fn profile_figure(case: &Case, snaps: &[Snapshot], path: &Path) -> Result<()
             "kgd_viscosity" => Some(p.m_vertex_opening(x, t)),
             "sneddon" => {
                 let a = s.metrics.tip_length_m;
-                let pn = sneddon::pressure_for_volume(p.q0 * t, a, p.e_prime);
+                let pn = sneddon_reference(&p, case.fracture.initial_length, a, t)[2];
                 Some(sneddon::opening(pn, a, p.e_prime, x))
             }
             _ => None,

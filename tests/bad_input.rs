@@ -526,6 +526,11 @@ fn cases() -> Vec<Bad> {
             "time.error_tolerance=2",
             &["time.error_tolerance"],
         ),
+        Bad::case(
+            "a Sneddon verification without a notch",
+            |c| c + "[verify]\nsolution = \"sneddon\"\ntimes = [0.01]\n",
+            &["case.toml", "fracture.initial_length", "sneddon"],
+        ),
     ]
 }
 

@@ -1245,6 +1245,12 @@ impl Case {
                     v.solution
                 ));
             }
+            if v.solution == "sneddon" && self.fracture.initial_length <= 0.0 {
+                c.errors.push(
+                    "verify.solution = \"sneddon\" needs a notch: fracture.initial_length must be > 0 (m)"
+                        .into(),
+                );
+            }
             times_in_run(&mut c, "verify.times", &v.times, t.start, t.end);
         }
         if c.errors.is_empty() {
