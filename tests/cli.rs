@@ -864,9 +864,10 @@ fn an_interrupted_sweep_continues_its_point_from_the_checkpoint() {
 /// the crack, and with it the inlet pressure at a given volume and the inlet opening, as h
 /// (measured 0.78 / 0.37 % at h = 0.1 m, 1.56 / 0.76 % at 0.2 m, 0.42 / 0.19 % at 0.05 m:
 /// docs/verification.md "Sneddon"). Asserted: the discrete crack is the stiffer one (errors
-/// positive), p0 within 1 % and w0 within 0.5 % at h = 0.1 m (the measured constant, with 25 %
-/// for the step-to-step scatter), and an observed order in h of at least 0.8 in both. The
-/// length is the meshed notch exactly (the path never fails).
+/// positive), p0 within 1 % and w0 within 0.5 % at h = 0.1 m (the measured errors with ~30 %
+/// margin: they belong to the mesh and the element, the same at 0.5, 1, 2 and 4 s to 0.02 %),
+/// and an observed order in h of at least 0.8 in both. The length is the meshed notch exactly
+/// (the path never fails).
 #[test]
 fn sneddon_crack_converges_at_first_order() {
     let out = tmp("sneddon");
