@@ -53,13 +53,21 @@ pub fn kgd_params(case: &Case) -> Result<KgdParams, String> {
     ))
 }
 
-/// Analytic (ℓ, w0, p0) at time t for `solution` (`c_prime` = 2 C_L for the leak-off vertices).
-/// A solution may give `NaN` for a metric it has no reference for; that metric is then reported
-/// and not compared. The M̃ vertex's w0 and p0 are its series constants
-/// ([`crate::analytic::kgd::MT_VERTEX_OPENING_COEFFICIENT`]); `verify` also prints their ratios to
-/// the M̃ scales ([`mt_scale_ratios`]).
-pub fn reference(solution: &str, p: &KgdParams, c_prime: f64, t: f64) -> Result<[f64; 3], String> {
+/// Analytic (ℓ, w0, p0) at time t for `solution` (`c_prime` = 2 C_L for the leak-off vertices;
+/// `[notch, crack]` = `fracture.initial_length` and the computed crack length, which only
+/// Sneddon's static crack reads, [`sneddon_reference`]). A solution may give `NaN` for a metric
+/// it has no reference for; that metric is then reported and not compared. The M̃ vertex's w0
+/// and p0 are its series constants ([`crate::analytic::kgd::MT_VERTEX_OPENING_COEFFICIENT`]);
+/// `verify` also prints their ratios to the M̃ scales ([`mt_scale_ratios`]).
+pub fn reference(
+    solution: &str,
+    p: &KgdParams,
+    c_prime: f64,
+    [notch, crack]: [f64; 2],
+    t: f64,
+) -> Result<[f64; 3], String> {
     match solution {
+        "sneddon" => Ok(sneddon_reference(p, notch, crack, t)),
         "kgd_leakoff_toughness" => Ok([
             p.leakoff_dominated_half_length(c_prime, t),
             p.kt_vertex_inlet_opening(c_prime, t),
@@ -125,11 +133,13 @@ pub fn compare(case: &Case, snaps: &[Snapshot]) -> Result<Vec<VerifyRow>, String
             s.metrics.tip_length_m
         };
         let num = [len, s.metrics.inlet_aperture_m, s.metrics.net_pressure_pa];
-        let ana = if v.solution == "sneddon" {
-            sneddon_reference(&p, case.fracture.initial_length, s.metrics.tip_length_m, t)
-        } else {
-            reference(&v.solution, &p, 2.0 * case.leakoff.carter_coefficient, t)?
-        };
+        let ana = reference(
+            &v.solution,
+            &p,
+            2.0 * case.leakoff.carter_coefficient,
+            [case.fracture.initial_length, s.metrics.tip_length_m],
+            t,
+        )?;
         // NaN where the solution has no reference for the metric
         let err = [0, 1, 2].map(|i| (num[i] - ana[i]).abs() / ana[i].abs());
         rows.push(VerifyRow {
@@ -600,7 +610,7 @@ mod tests {
         let p = KgdParams::from_material(40e9, 0.25, 0.05e6, 0.615e-6, 1.13e-2);
         let (c, t) = (3.6e-3, 40.0);
         // the M~ vertex: the leak-off balance and the series constants times the M~ scales
-        let r = reference("kgd_leakoff_viscosity", &p, c, t).unwrap();
+        let r = reference("kgd_leakoff_viscosity", &p, c, [0.0; 2], t).unwrap();
         assert_eq!(r[0], p.leakoff_dominated_half_length(c, t));
         assert!((r[1] / p.mt_opening_scale(c, t) - 0.8165).abs() < 1e-12);
         assert!((r[2] / p.mt_pressure_scale(c, t) - 0.7515).abs() < 1e-12);

@@ -887,7 +887,7 @@ fn sneddon_crack_converges_at_first_order() {
         let r = &v.as_array().unwrap()[1];
         let f = |k: &str, i: usize| r[k][i].as_f64().unwrap();
         assert!(
-            (f("numeric", 0) - 2.4).abs() < 1e-4,
+            (f("numeric", 0) - f("analytic", 0)).abs() < 1e-4,
             "the notch grew or moved: {r}"
         );
         // signed errors of w0 and p0
