@@ -59,7 +59,7 @@ pub struct SceneResult {
 }
 
 const K: &str = "cases/kgd_toughness.toml";
-const M: &str = "cases/kgd_viscosity.toml";
+const M: &str = "cases/kgd_viscosity_short.toml";
 const KL: &str = "cases/kgd_leakoff.toml";
 const T: &str = "cases/terzaghi.toml";
 const MD: &str = "cases/mandel.toml";

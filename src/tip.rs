@@ -31,7 +31,7 @@
 //! of growth, lagged by one step (so the law of a step is fixed and Newton's tangent is the
 //! law's own).
 //!
-//! Measured: the shipped M case (`cases/kgd_viscosity_tip.toml`) is within 0.72 / 0.73 / 1.36 %
+//! Measured: the shipped M case (`cases/kgd_viscosity.toml`) is within 0.72 / 0.73 / 1.36 %
 //! in ℓ / w0 / p0, but part of that is a cancellation: with steps of at most 0.2 s the match
 //! over-corrects, −1.50 / +1.17 / +2.01 % at h = 0.08 m and −2.7 % in ℓ at 0.16 m (falling as
 //! h^≈0.8), and the case's own steps lengthen the crack by about 1 %. Matching at s = h counts

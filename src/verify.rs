@@ -300,13 +300,13 @@ pub fn verify_command(
     sets: &[String],
 ) -> Result<(), (i32, String)> {
     let list: Vec<&str> = match which {
-        "kgd" => vec!["kgd_toughness", "kgd_viscosity_tip"],
+        "kgd" => vec!["kgd_toughness", "kgd_viscosity"],
         "sneddon" => vec!["sneddon"],
         "kgd-toughness" | "kgd_toughness" => vec!["kgd_toughness"],
         "kgd-free" | "kgd_free" => vec!["kgd_free"],
-        "kgd-viscosity" | "kgd_viscosity_tip" => vec!["kgd_viscosity_tip"],
+        "kgd-viscosity" | "kgd_viscosity" => vec!["kgd_viscosity"],
         // the short scene of the stress suite and the sweeps, without the tip asymptote
-        "kgd-viscosity-short" | "kgd_viscosity" => vec!["kgd_viscosity"],
+        "kgd-viscosity-short" | "kgd_viscosity_short" => vec!["kgd_viscosity_short"],
         "kgd-leakoff" | "kgd_leakoff" => vec!["kgd_leakoff"],
         "kgd-leakoff-viscosity" | "kgd_leakoff_viscosity" => vec!["kgd_leakoff_viscosity"],
         "reorientation" => return verify_reorientation(cases, out, sets),

@@ -633,7 +633,7 @@ fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
     let o = terminate_when(
         &[
             "run",
-            "cases/kgd_viscosity.toml",
+            "cases/kgd_viscosity_short.toml",
             "--out",
             ds,
             "-q",
@@ -647,7 +647,7 @@ fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
     assert_eq!(o.status.code(), Some(143), "{e}");
     assert_eq!(e.trim().lines().count(), 1, "{e}");
     assert!(
-        e.contains("kgd_viscosity.toml")
+        e.contains("kgd_viscosity_short.toml")
             && e.contains("interrupted by SIGTERM")
             && e.contains("--restart"),
         "{e}"
@@ -678,12 +678,12 @@ fn a_stop_signal_keeps_the_output_and_the_run_continues_from_it() {
     assert_eq!(s["time_reached_s"], s["time_end_s"]);
 }
 
-/// `monofrac sweep cases/kgd_viscosity.toml --vary VARY` over the first 4 s into `out`, quiet,
+/// `monofrac sweep cases/kgd_viscosity_short.toml --vary VARY` over the first 4 s into `out`, quiet,
 /// without fields, with `extra` options.
 fn short_viscosity_sweep(vary: &str, out: &Path, extra: &[&str]) -> Vec<String> {
     let mut a: Vec<String> = [
         "sweep",
-        "cases/kgd_viscosity.toml",
+        "cases/kgd_viscosity_short.toml",
         "--vary",
         vary,
         "--set",
@@ -918,7 +918,7 @@ fn sneddon_crack_converges_at_first_order() {
 }
 
 /// `monofrac verify kgd-viscosity` (the M vertex with `fracture.tip_asymptote = "viscous"`,
-/// cases/kgd_viscosity_tip.toml) on the coarse rung of its path, h = 0.16 m, to 100 s
+/// cases/kgd_viscosity.toml) on the coarse rung of its path, h = 0.16 m, to 100 s
 /// (ℓ/h = 40–120; the shipped h = 0.08 m to 200 s takes 6 min). Measured on this rung: ℓ, w0,
 /// p0 within 1.14 / 1.19 / 2.26 % at every time (0.72 / 0.73 / 1.36 % at h = 0.08 m on the
 /// shipped case); without the tip asymptote the same run is 5.6 % long at 20 s and 3.5 % at
@@ -951,7 +951,7 @@ fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
         stderr(&o)
     );
     let v: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("kgd_viscosity_tip/verification.json")).unwrap(),
+        &std::fs::read_to_string(out.join("kgd_viscosity/verification.json")).unwrap(),
     )
     .unwrap();
     let v = v.as_array().unwrap();

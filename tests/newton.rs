@@ -201,8 +201,13 @@ fn keeping_the_consistent_tangent_after_a_cut_gives_the_same_crack() {
             no_fields: true,
             ..Default::default()
         };
-        let r = monofrac::run::run_case(&root.join("cases/kgd_viscosity.toml"), &sets, &out, &opts)
-            .unwrap_or_else(|e| panic!("{flag}: {e}"));
+        let r = monofrac::run::run_case(
+            &root.join("cases/kgd_viscosity_short.toml"),
+            &sets,
+            &out,
+            &opts,
+        )
+        .unwrap_or_else(|e| panic!("{flag}: {e}"));
         let _ = std::fs::remove_dir_all(&out);
         r.summary
     };

@@ -152,7 +152,7 @@ fn restarted_m_vertex_with_the_tip_asymptote_repeats_the_uninterrupted_run() {
         "fracture.tip_asymptote=\"viscous\"",
     ];
     ok(&run(
-        "cases/kgd_viscosity.toml",
+        "cases/kgd_viscosity_short.toml",
         &a,
         &sets,
         &["--checkpoint-every", "10"],
@@ -174,7 +174,7 @@ fn restarted_m_vertex_with_the_tip_asymptote_repeats_the_uninterrupted_run() {
     // the same scene without the asymptote writes no factors; restarting it with them is refused
     let p = d.join("plain");
     ok(&run(
-        "cases/kgd_viscosity.toml",
+        "cases/kgd_viscosity_short.toml",
         &p,
         &sets[..3],
         &["--checkpoint-every", "10"],
