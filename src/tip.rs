@@ -16,9 +16,10 @@
 //! Here the asymptote enters through the propagation condition at the element scale (as in
 //! the apparent toughness of Dontsov & Peirce's pseudo-3D and ILSA models): an element the
 //! tip has not yet reached gets the toughness whose square-root opening equals the asymptote's
-//! at one element length from the tip,
+//! at the element's centre, half an element length from the tip once the element has broken
+//! ([`MATCH_FRACTION`]; the tip element of the ILSA scheme is sampled at its centre the same way),
 //!
-//! `K'_app³ = K'³ + β_m³ E'² μ' V √h`, K' = 4 √(2/π) K_Ic, μ' = 12 μ,
+//! `K'_app³ = K'³ + β_m³ E'² μ' V √(h/2)`, K' = 4 √(2/π) K_Ic, μ' = 12 μ,
 //!
 //! the sum of cubes of the toughness (K) and viscosity (M) openings, exact in both limits (an
 //! interpolation between them; the universal K–M asymptote of Garagash is not reproduced in
@@ -31,12 +32,16 @@
 //! of growth, lagged by one step (so the law of a step is fixed and Newton's tangent is the
 //! law's own).
 //!
-//! Measured: the shipped M case (`cases/kgd_viscosity.toml`) is within 0.72 / 0.73 / 1.36 %
-//! in ℓ / w0 / p0, but part of that is a cancellation: with steps of at most 0.2 s the match
-//! over-corrects, −1.50 / +1.17 / +2.01 % at h = 0.08 m and −2.7 % in ℓ at 0.16 m (falling as
-//! h^≈0.8), and the case's own steps lengthen the crack by about 1 %. Matching at s = h counts
-//! the whole asymptote's suction in the first element where the P1 pressure already carries
-//! part of it; the share to count instead was not derived.
+//! Measured (docs/verification.md, "M vertex"): the shipped M case (`cases/kgd_viscosity.toml`,
+//! h = 0.08 m) is within 0.27 / 0.20 / 0.70 % in ℓ / w0 / p0 with its own steps, by a
+//! cancellation of two errors. With steps of at most 0.2 s and 0.1 s the match over-corrects,
+//! −0.71 / +0.58 / +1.15 % and −1.10 / +0.81 / +1.48 % (about −1.5 % in ℓ as dt → 0), against
+//! −1.50 / +1.17 / +2.01 % at 0.2 s for the match at s = h (the first version, to 2026-12-25);
+//! −1.20 % and −2.69 % in ℓ at h = 0.16 m. The over-correction falls as h^≈0.8: the match
+//! counts the asymptote's suction from the tip on, where the P1 pressure of the mesh already
+//! carries part of it; the share to count was not derived, and the centre is a convention, not
+//! a fit (the one other match tried); backward Euler's time error of the case's steps, which
+//! lengthens the crack by 0.7–1.2 %, cancels the rest.
 
 use std::f64::consts::PI;
 
@@ -44,6 +49,10 @@ use std::f64::consts::PI;
 pub fn beta_m_cubed() -> f64 {
     2.0 * 3f64.powf(2.5)
 }
+
+/// Where the asymptote's opening is matched, as a fraction of the element length: at the
+/// element's centre.
+pub const MATCH_FRACTION: f64 = 0.5;
 
 /// Elements of growth over which the tip speed is measured (the tip moves by integration
 /// points, so a shorter window sees the quantisation).
@@ -77,7 +86,8 @@ impl ApparentToughness {
             return 1.0;
         }
         let kp = self.k_prime * f_w;
-        let m = beta_m_cubed() * self.e_prime * self.e_prime * self.mu_prime * v * self.h[e].sqrt();
+        let s = MATCH_FRACTION * self.h[e];
+        let m = beta_m_cubed() * self.e_prime * self.e_prime * self.mu_prime * v * s.sqrt();
         (1.0 + m / (kp * kp * kp)).cbrt()
     }
 
@@ -127,12 +137,14 @@ mod tests {
             ..a.clone()
         };
         assert!((inviscid.factor(0, 0.1, 1.0) - 1.0).abs() < 1e-12);
-        // viscosity-dominated: the square-root opening K'_app √h / E' equals the M asymptote's
-        // β_m (μ'V/E')^(1/3) h^(2/3) at s = h, to the share of K'³ in the sum
+        // viscosity-dominated: the square-root opening K'_app √s / E' equals the M asymptote's
+        // β_m (μ'V/E')^(1/3) s^(2/3) at the element's centre s = h/2, to the share of K'³ in
+        // the sum
         let (v, h): (f64, f64) = (0.12, 0.08);
+        let s = 0.5 * h;
         let k_app = a.factor(0, v, 1.0) * a.k_prime;
-        let w_k = k_app * h.sqrt() / a.e_prime;
-        let w_m = beta_m_cubed().cbrt() * (a.mu_prime * v / a.e_prime).cbrt() * h.powf(2.0 / 3.0);
+        let w_k = k_app * s.sqrt() / a.e_prime;
+        let w_m = beta_m_cubed().cbrt() * (a.mu_prime * v / a.e_prime).cbrt() * s.powf(2.0 / 3.0);
         let share = (a.k_prime / k_app).powi(3);
         assert!(share < 1e-3, "{share}");
         assert!((w_k / w_m - 1.0).abs() < share, "{w_k} {w_m}");

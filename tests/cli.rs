@@ -919,14 +919,18 @@ fn sneddon_crack_converges_at_first_order() {
 
 /// `monofrac verify kgd-viscosity` (the M vertex with `fracture.tip_asymptote = "viscous"`,
 /// cases/kgd_viscosity.toml) on the coarse rung of its path, h = 0.16 m, to 100 s
-/// (ℓ/h = 40–120; the shipped h = 0.08 m to 200 s takes 6 min). Measured on this rung: ℓ, w0,
-/// p0 within 1.14 / 1.19 / 2.26 % at every time (0.72 / 0.73 / 1.36 % at h = 0.08 m on the
-/// shipped case); without the tip asymptote the same run is 5.6 % long at 20 s and 3.5 % at
-/// 100 s, the O((h/ℓ)^0.6) error of a cohesive tip that cannot carry the viscous suction
-/// (docs/verification.md "M vertex"). Asserted: 2 % in ℓ and w0 and 3 % in p0 at every time,
-/// between the rung's measured error with the case's steps (the asymptote's over-correction,
-/// −2.7 % with steps ≤ 0.2 s, less the +1.6 % time error of those steps) and the error without
-/// the asymptote.
+/// (ℓ/h = 40–120; the shipped h = 0.08 m to 200 s takes 6 min). Measured on this rung
+/// (2026-12-25, the asymptote matched at the element's centre): ℓ, w0, p0 within 0.42 / 0.22 /
+/// 1.33 % at every time; matched at one element length (the first version) 1.14 / 1.19 / 2.26 %;
+/// without the tip asymptote 5.6 % long at 20 s and 3.5 % at 100 s, the O((h/ℓ)^0.6) error of a
+/// cohesive tip that cannot carry the viscous suction (docs/verification.md "M vertex").
+/// Asserted: the 1 % in ℓ and w0 and 2 % in p0 at every time, which fails without the
+/// asymptote and with the match at one element length; p0 gets 2 % because this mesh's domain
+/// (R = 200 m, 10 crack lengths at 100 s) stiffens the crack by about 1 % in pressure there
+/// (+2.4 % at ℓ = 30 m against R = 800 m, falling as (ℓ/R)²). On this rung the space error of
+/// the match (−1.43 % in ℓ with steps of at most 0.1 s on the R = 800 m rung, more as dt → 0)
+/// and the time error of the case's steps (+1.85 % there) partly cancel: the test guards the
+/// shipped combination, not either alone.
 #[test]
 fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
     let out = tmp("kgd-viscosity-tip");
@@ -959,7 +963,7 @@ fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
     for r in v {
         let e = r["rel_error"].as_array().unwrap();
         let e = [0, 1, 2].map(|i| e[i].as_f64().unwrap());
-        assert!(e[0] <= 0.02 && e[1] <= 0.02 && e[2] <= 0.03, "{r}");
+        assert!(e[0] <= 0.01 && e[1] <= 0.01 && e[2] <= 0.02, "{r}");
     }
 }
 

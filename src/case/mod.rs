@@ -492,8 +492,8 @@ pub enum TipAsymptote {
     /// long (docs/verification.md, "M vertex").
     #[default]
     None,
-    /// The apparent toughness `K'_app³ = K'³ + β_m³ E'² μ' V √h` of the M asymptote at one
-    /// element length h from the tip moving at V.
+    /// The apparent toughness `K'_app³ = K'³ + β_m³ E'² μ' V √(h/2)` of the M asymptote at
+    /// the centre of the element (length h) ahead of the tip moving at V.
     Viscous,
 }
 
