@@ -926,11 +926,11 @@ fn sneddon_crack_converges_at_first_order() {
 /// cohesive tip that cannot carry the viscous suction (docs/verification.md "M vertex").
 /// Asserted: the 1 % in ℓ and w0 and 2 % in p0 at every time, which fails without the
 /// asymptote and with the match at one element length; p0 gets 2 % because this mesh's domain
-/// (R = 200 m, 10 crack lengths at 100 s) stiffens the crack by about 1 % in pressure there
-/// (+2.4 % at ℓ = 30 m against R = 800 m, falling as (ℓ/R)²). On this rung the space error of
-/// the match (−1.43 % in ℓ with steps of at most 0.1 s on the R = 800 m rung, more as dt → 0)
-/// and the time error of the case's steps (+1.85 % there) partly cancel: the test guards the
-/// shipped combination, not either alone.
+/// (R = 200 m, 10 crack lengths at 100 s) stiffens the crack in pressure: 1.07 % at 80 s against
+/// 0.56 % on the same path with R = 800 m, +2.4 % against it at ℓ = 30 m. On this rung the
+/// space error of the match (−1.43 % in ℓ with steps of at most 0.1 s on the R = 800 m rung,
+/// more as dt → 0) and the time error of the case's steps (+1.85 % there) partly cancel: the
+/// test guards the shipped combination, not either alone.
 #[test]
 fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
     let out = tmp("kgd-viscosity-tip");
