@@ -191,7 +191,7 @@ pub fn scenes() -> Vec<Scene> {
         ),
         s(
             "tip-asymptote-m",
-            "M case with fracture.tip_asymptote = \"viscous\": the apparent toughness of the M asymptote ahead of the tip (K_Ic × ~16 at 20 s)",
+            "M case with fracture.tip_asymptote = \"viscous\": the apparent toughness of the M asymptote ahead of the tip (K_Ic × 19 at 20 s)",
             M,
             sets(&["fracture.tip_asymptote=\"viscous\""]),
         ),
