@@ -67,13 +67,9 @@ impl LinearSolver for FaerLu {
             .as_ref()
             .ok_or(LinearSolverError::Factor("no factorization".into()))?;
         let n = rhs.len();
-        let mut m = faer::Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-        lu.solve_in_place(m.as_mut());
-        for (i, r) in rhs.iter_mut().enumerate() {
-            *r = m[(i, 0)];
-            if !r.is_finite() {
-                return Err(LinearSolverError::NonFinite);
-            }
+        lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1));
+        if rhs.iter().any(|r| !r.is_finite()) {
+            return Err(LinearSolverError::NonFinite);
         }
         Ok(())
     }

@@ -32,8 +32,58 @@ pub fn csc_matvec(a: &CscRef<'_>, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// Products A pₖ of several vectors at once: one pass over the matrix, the k products of each
+/// entry contiguous (the vectors interleaved row by row), so the inner loop vectorizes where k
+/// separate [`csc_matvec`]s each stream the whole matrix through a scalar scatter. Each product
+/// sums in the same order as [`csc_matvec`], so the results are the same to the bit.
+pub fn csc_matmat(a: &CscRef<'_>, xs: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let k = xs.len();
+    let n = a.n;
+    if k == 0 {
+        return Vec::new();
+    }
+    let mut b = vec![0.0; n * k];
+    for (i, x) in xs.iter().enumerate() {
+        for (j, &v) in x.iter().enumerate().take(n) {
+            b[j * k + i] = v;
+        }
+    }
+    let mut y = vec![0.0; n * k];
+    for j in 0..n {
+        let bj = &b[j * k..(j + 1) * k];
+        for e in a.col_ptr[j]..a.col_ptr[j + 1] {
+            let (r, v) = (a.row_idx[e], a.values[e]);
+            y[r * k..(r + 1) * k]
+                .iter_mut()
+                .zip(bj)
+                .for_each(|(yi, bi)| *yi += v * bi);
+        }
+    }
+    (0..k)
+        .map(|i| (0..n).map(|r| y[r * k + i]).collect())
+        .collect()
+}
+
+/// Dot product with eight partial sums: a single running sum is a chain of dependent
+/// additions the compiler may not reorder (one element per add latency), and the Gram–Schmidt
+/// loops of [`gcr`] are made of these.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0f64; 8];
+    for (x, y) in ca.zip(cb) {
+        for i in 0..8 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
 }
 
 fn norm(a: &[f64]) -> f64 {
@@ -119,12 +169,12 @@ pub fn gcr(
         true
     };
     if beta > 0.0 {
-        for p in std::mem::take(&mut recycled.directions) {
-            if p.len() != n {
-                continue;
-            }
-            let mut q = vec![0.0; n];
-            csc_matvec(a, &p, &mut q);
+        let dirs: Vec<Vec<f64>> = std::mem::take(&mut recycled.directions)
+            .into_iter()
+            .filter(|p| p.len() == n)
+            .collect();
+        let products = csc_matmat(a, &dirs);
+        for (p, q) in dirs.into_iter().zip(products) {
             add(p, q, &mut ps, &mut qs, x, &mut r);
         }
     }
@@ -203,6 +253,38 @@ mod tests {
             cp.push(ri.len());
         }
         (cp, ri, va)
+    }
+
+    #[test]
+    fn the_blocked_products_are_the_single_products_to_the_bit_and_the_dot_is_the_sum() {
+        let n = 37; // not a multiple of the dot's eight partial sums
+        let (cp, ri, va) = tridiag(n, 0.3, |i| (i as f64).sin());
+        let a = CscRef {
+            n,
+            col_ptr: &cp,
+            row_idx: &ri,
+            values: &va,
+        };
+        let xs: Vec<Vec<f64>> = (0..5)
+            .map(|k| (0..n).map(|i| ((i * (k + 3)) as f64).cos()).collect())
+            .collect();
+        let ys = csc_matmat(&a, &xs);
+        assert_eq!(ys.len(), 5);
+        for (x, y) in xs.iter().zip(&ys) {
+            let mut y1 = vec![0.0; n];
+            csc_matvec(&a, x, &mut y1);
+            assert_eq!(y, &y1);
+        }
+        assert!(csc_matmat(&a, &[]).is_empty());
+        let plain: f64 = xs[0].iter().zip(&xs[1]).map(|(p, q)| p * q).sum();
+        let scale: f64 = xs[0].iter().zip(&xs[1]).map(|(p, q)| (p * q).abs()).sum();
+        // reordered summation: round-off of n terms, not more
+        assert!((dot(&xs[0], &xs[1]) - plain).abs() <= n as f64 * f64::EPSILON * scale);
+        assert_eq!(dot(&xs[0][..3], &xs[1][..3]), plain3(&xs[0], &xs[1]));
+    }
+
+    fn plain3(a: &[f64], b: &[f64]) -> f64 {
+        a[..3].iter().zip(&b[..3]).map(|(p, q)| p * q).sum()
     }
 
     #[test]

@@ -68,9 +68,12 @@ pub struct Settings {
 pub const KRYLOV_TOL: f64 = 1e-10;
 
 /// Krylov directions carried from one Newton iteration's solve to the next within a step
-/// attempt (GCR recycling): enough for the few interface points that change branch, few enough
-/// that orthogonalizing against them costs less than a pair of triangular solves.
-pub const RECYCLED_DIRECTIONS: usize = 30;
+/// attempt (GCR recycling): in practice every direction of the step (the verified M case never
+/// holds more than 45), since orthogonalizing against them (vectorized, [`gcr`]) costs less than
+/// the triangular solves and factorizations they save. Measured on the M case at 10 k unknowns
+/// (docs/performance.md): 15 directions 76 s, 30 60 s, 45–90 49–53 s with 14 instead of 54
+/// fallbacks to a factorization.
+pub const RECYCLED_DIRECTIONS: usize = 60;
 
 impl Settings {
     pub fn from_model(m: &Model) -> Settings {
