@@ -33,11 +33,12 @@
 //! law's own).
 //!
 //! Measured (docs/verification.md, "M vertex"): the shipped M case (`cases/kgd_viscosity.toml`,
-//! h = 0.08 m) is within 0.27 / 0.20 / 0.70 % in ℓ / w0 / p0 with its own steps, by a
-//! cancellation of two errors. With steps of at most 0.2 s and 0.1 s the match over-corrects,
-//! −0.71 / +0.58 / +1.15 % and −1.10 / +0.81 / +1.48 % (about −1.5 % in ℓ as dt → 0), against
-//! −1.50 / +1.17 / +2.01 % at 0.2 s for the match at s = h (the first version, to 2026-12-25);
-//! −1.20 % and −2.69 % in ℓ at h = 0.16 m. The over-correction falls as h^≈0.8: the match
+//! h = 0.16 m) is within 0.42 / 0.21 / 0.73 % in ℓ / w0 / p0 with its own steps (0.27 / 0.20 /
+//! 0.70 % at h = 0.08 m), by a cancellation of two errors. With steps of at most 0.2 s and 0.1 s
+//! the match over-corrects, at h = 0.08 m −0.71 / +0.58 / +1.15 % and −1.10 / +0.81 / +1.48 %
+//! (about −1.5 % in ℓ as dt → 0), against −1.50 / +1.17 / +2.01 % at 0.2 s for the match at
+//! s = h (the first version, to 2026-12-25); at h = 0.16 m −1.20 % and −1.43 % in ℓ (−2.69 %
+//! at 0.2 s matched at s = h). The over-correction falls with h: the match
 //! counts the asymptote's suction from the tip on, where the P1 pressure of the mesh already
 //! carries part of it; the share to count was not derived, and the centre is a convention, not
 //! a fit (the one other match tried); backward Euler's time error of the case's steps, which

@@ -918,19 +918,18 @@ fn sneddon_crack_converges_at_first_order() {
 }
 
 /// `monofrac verify kgd-viscosity` (the M vertex with `fracture.tip_asymptote = "viscous"`,
-/// cases/kgd_viscosity.toml) on the coarse rung of its path, h = 0.16 m, to 100 s
-/// (ℓ/h = 40–120; the shipped h = 0.08 m to 200 s takes 6 min). Measured on this rung
-/// (2026-12-25, the asymptote matched at the element's centre): ℓ, w0, p0 within 0.42 / 0.22 /
-/// 1.33 % at every time; matched at one element length (the first version) 1.14 / 1.19 / 2.26 %;
-/// without the tip asymptote 5.6 % long at 20 s and 3.5 % at 100 s, the O((h/ℓ)^0.6) error of a
-/// cohesive tip that cannot carry the viscous suction (docs/verification.md "M vertex").
-/// Asserted: the 1 % in ℓ and w0 and 2 % in p0 at every time, which fails without the
-/// asymptote and with the match at one element length; p0 gets 2 % because this mesh's domain
-/// (R = 200 m, 10 crack lengths at 100 s) stiffens the crack in pressure: 1.07 % at 80 s against
-/// 0.56 % on the same path with R = 800 m, +2.4 % against it at ℓ = 30 m. On this rung the
-/// space error of the match (−1.43 % in ℓ with steps of at most 0.1 s on the R = 800 m rung,
-/// more as dt → 0) and the time error of the case's steps (+1.85 % there) partly cancel: the
-/// test guards the shipped combination, not either alone.
+/// cases/kgd_viscosity.toml: h = 0.16 m on the path, R = 800 m) to 100 s instead of 200 s
+/// (ℓ/h = 40–120). Measured (2026-12-25, the asymptote matched at the element's centre): ℓ, w0,
+/// p0 within 0.42 / 0.18 / 0.50 % at every time; on the same mesh to 200 s the match at one
+/// element length (the first version) gives 1.13 / 0.64 / 1.38 %, and without the tip asymptote
+/// the crack is 6.3 % long at 20 s and 3.4 % at 100 s, the O((h/ℓ)^0.6) error of a cohesive tip
+/// that cannot carry the viscous suction (docs/verification.md "M vertex").
+/// Asserted: the 1 % in ℓ and w0, and 1 % (not the 3 %) in p0: in this domain
+/// the clamped boundary no longer stiffens the crack (at R = 200 m it added ~1 % at 80 s), so
+/// the pressure carries the same tip error as the length, and 1 % fails with the match at one
+/// element length. The space error of the match (−1.43 % in ℓ with steps of at most 0.1 s) and
+/// the time error of the case's steps (about +1.5 %) partly cancel: the test guards the shipped
+/// combination, not either alone.
 #[test]
 fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
     let out = tmp("kgd-viscosity-tip");
@@ -939,8 +938,6 @@ fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
         "kgd-viscosity",
         "--out",
         out.to_str().unwrap(),
-        "--set",
-        "mesh.file=\"../meshes/kgd_half_lp40_h016.msh\"",
         "--set",
         "time.end=100",
         "--set",
@@ -963,7 +960,7 @@ fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
     for r in v {
         let e = r["rel_error"].as_array().unwrap();
         let e = [0, 1, 2].map(|i| e[i].as_f64().unwrap());
-        assert!(e[0] <= 0.01 && e[1] <= 0.01 && e[2] <= 0.02, "{r}");
+        assert!(e[0] <= 0.01 && e[1] <= 0.01 && e[2] <= 0.01, "{r}");
     }
 }
 
