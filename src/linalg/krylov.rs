@@ -35,7 +35,8 @@ pub fn csc_matvec(a: &CscRef<'_>, x: &[f64], y: &mut [f64]) {
 /// Products A pₖ of several vectors at once: one pass over the matrix, the k products of each
 /// entry contiguous (the vectors interleaved row by row), so the inner loop vectorizes where k
 /// separate [`csc_matvec`]s each stream the whole matrix through a scalar scatter. Each product
-/// sums in the same order as [`csc_matvec`], so the results are the same to the bit.
+/// sums in the same order as [`csc_matvec`], so the results are the same (to the bit, but for
+/// the sign of a zero: [`csc_matvec`] skips the zero entries of x). Holds two n × k blocks.
 pub fn csc_matmat(a: &CscRef<'_>, xs: &[Vec<f64>]) -> Vec<Vec<f64>> {
     let k = xs.len();
     let n = a.n;
