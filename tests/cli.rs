@@ -925,9 +925,10 @@ fn sneddon_crack_converges_at_first_order() {
 /// the crack is 6.3 % long at 20 s and 3.4 % at 100 s, the O((h/ℓ)^0.6) error of a cohesive tip
 /// that cannot carry the viscous suction (docs/verification.md "M vertex").
 /// Asserted: the 1 % in ℓ and w0, and 1 % (not the 3 %) in p0: in this domain
-/// the clamped boundary no longer stiffens the crack (at R = 200 m it added ~1 % at 80 s), so
-/// the pressure carries the same tip error as the length, and 1 % fails with the match at one
-/// element length. The space error of the match (−1.43 % in ℓ with steps of at most 0.1 s) and
+/// the clamped boundary no longer stiffens the crack (at R = 200 m it added 0.5 % at 80 s and
+/// 2.4 % at ℓ = 30 m), so the pressure carries the same tip error as the length; the match at
+/// one element length gives 1.38 % in p0 on this mesh to 200 s (not rerun to 100 s), without
+/// the asymptote ℓ fails by 6×. The space error of the match (−1.43 % in ℓ with steps of at most 0.1 s) and
 /// the time error of the case's steps (about +1.5 %) partly cancel: the test guards the shipped
 /// combination, not either alone.
 #[test]
