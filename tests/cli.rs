@@ -928,11 +928,11 @@ fn sneddon_crack_converges_at_first_order() {
 /// the clamped boundary no longer stiffens the crack (at R = 200 m it added 0.5 % at 80 s and
 /// 2.4 % at ℓ = 30 m), so the pressure carries the same tip error as the length; the match at
 /// one element length gives 1.38 % in p0 on this mesh to 200 s (not rerun to 100 s), without
-/// the asymptote ℓ fails by 6×. The space error of the match (−1.43 % in ℓ with steps of at most 0.1 s) and
-/// the time error of the case's steps (about +1.5 %) partly cancel: the test guards the shipped
-/// combination, not either alone.
+/// the asymptote ℓ fails by 6×. The space error of the match (−1.43 % in ℓ with steps of at
+/// most 0.1 s) and the time error of the case's steps (about +1.5 %) partly cancel: the test
+/// guards the shipped combination, not either alone.
 #[test]
-fn m_vertex_with_the_tip_asymptote_on_a_coarse_path() {
+fn m_vertex_with_the_tip_asymptote_to_100_s() {
     let out = tmp("kgd-viscosity-tip");
     let o = monofrac(&[
         "verify",

@@ -257,7 +257,7 @@ mod tests {
     }
 
     #[test]
-    fn the_blocked_products_are_the_single_products_to_the_bit_and_the_dot_is_the_sum() {
+    fn the_blocked_products_are_the_single_products_and_the_dot_is_the_sum() {
         let n = 37; // not a multiple of the dot's eight partial sums
         let (cp, ri, va) = tridiag(n, 0.3, |i| (i as f64).sin());
         let a = CscRef {
@@ -281,11 +281,9 @@ mod tests {
         let scale: f64 = xs[0].iter().zip(&xs[1]).map(|(p, q)| (p * q).abs()).sum();
         // reordered summation: round-off of n terms, not more
         assert!((dot(&xs[0], &xs[1]) - plain).abs() <= n as f64 * f64::EPSILON * scale);
-        assert_eq!(dot(&xs[0][..3], &xs[1][..3]), plain3(&xs[0], &xs[1]));
-    }
-
-    fn plain3(a: &[f64], b: &[f64]) -> f64 {
-        a[..3].iter().zip(&b[..3]).map(|(p, q)| p * q).sum()
+        // shorter than eight: the tail alone, summed in order
+        let short: f64 = xs[0][..3].iter().zip(&xs[1][..3]).map(|(p, q)| p * q).sum();
+        assert_eq!(dot(&xs[0][..3], &xs[1][..3]), short);
     }
 
     #[test]
