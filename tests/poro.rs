@@ -155,6 +155,95 @@ fn terzaghi_and_mandel_match_the_series_solutions() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A hydraulic fracture in undrained poroelastic rock is the elastic one with the undrained
+/// moduli: with k = 0 the matrix content α ε_v + p_m/M_b cannot change, so p_m = −α M_b ε_v and
+/// the total stress is that of an elastic solid with λ_u = λ + α² M_b (K_u = K + α² M_b, the
+/// same shear modulus). The toughness KGD scene (`cases/kgd_toughness.toml`, h = 0.15 m on the
+/// path) with α = 0.61 and M_b = 20 GPa (ν_u = 0.370, E'_u = 1.19 E') must then meet the K vertex
+/// of E'_u and of the toughness its cohesive law carries, K = √(G_c E'_u) with G_c = K_Ic²/E'
+/// (the law derives G_c from the drained E'), to the verification targets of the elastic case:
+/// 1 % in length and inlet opening, 3 % in net pressure, at t = 1…5 s. Measured: 0.92, 0.92,
+/// 2.66 % (the drained elastic case on this mesh: 0.57, 0.57, 1.07 %; the P1 pore pressure adds
+/// the rest, 0.4–0.6 % on the h = 0.05 m path). Against the drained vertex the length is 5.0–5.8 %
+/// long, so a coupling that left the crack drained fails the test.
+#[test]
+fn undrained_matrix_kgd_is_the_k_vertex_of_the_undrained_moduli() {
+    let out = std::env::temp_dir().join(format!("monofrac_poro_undrained_{}", std::process::id()));
+    let sets: Vec<String> = [
+        "rock.permeability=0",
+        "rock.biot_coefficient=0.61",
+        "rock.biot_modulus=20e9",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let opts = monofrac::run::RunOptions {
+        quiet: true,
+        no_fields: true,
+        ..Default::default()
+    };
+    let path = root().join("cases/kgd_toughness.toml");
+    let c = Case::load(&path, &sets).unwrap();
+    let r = monofrac::run::run_case(&path, &sets, &out, &opts).unwrap_or_else(|e| panic!("{e}"));
+    assert!(r.summary.mass_balance_error <= 1e-8);
+    let (e, nu) = (c.rock.youngs_modulus, c.rock.poisson_ratio);
+    let (alpha, m) = (0.61, 20e9);
+    let (k_dry, g) = (e / (3.0 * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
+    let k_u = k_dry + alpha * alpha * m;
+    let nu_u = (3.0 * k_u - 2.0 * g) / (2.0 * (3.0 * k_u + g));
+    let e_u = 2.0 * g * (1.0 + nu_u);
+    let k_ic = c.cohesive.fracture_toughness.unwrap();
+    let g_c = k_ic * k_ic * (1.0 - nu * nu) / e;
+    let e_prime_u = e_u / (1.0 - nu_u * nu_u);
+    let k_eff = (g_c * e_prime_u).sqrt();
+    let undrained = monofrac::analytic::kgd::KgdParams::from_material(
+        e_u,
+        nu_u,
+        k_eff,
+        c.fluid.viscosity,
+        c.injection.as_ref().unwrap().rate,
+    );
+    let drained = monofrac::analytic::kgd::KgdParams::from_material(
+        e,
+        nu,
+        k_ic,
+        c.fluid.viscosity,
+        c.injection.as_ref().unwrap().rate,
+    );
+    let (head, cols) = monofrac::output::history::read_history(&out.join("history.csv")).unwrap();
+    let col = |name: &str| &cols[head.iter().position(|h| h == name).unwrap()];
+    let (time, len, w0, p0) = (
+        col("time_s"),
+        col("equivalent_length_m"),
+        col("inlet_aperture_m"),
+        col("net_pressure_pa"),
+    );
+    for t in [1.0, 2.0, 3.0, 4.0, 5.0] {
+        let i = time
+            .iter()
+            .position(|&x| (x - t).abs() < 1e-9)
+            .expect("output time");
+        let err = |v: f64, r: f64| (v / r - 1.0).abs();
+        let (el, ew, ep) = (
+            err(len[i], undrained.k_vertex_half_length(t)),
+            err(w0[i], undrained.k_vertex_inlet_opening(t)),
+            err(p0[i], undrained.k_vertex_net_pressure(t)),
+        );
+        println!(
+            "t = {t}: {:.2} / {:.2} / {:.2} %, drained vertex length {:.2} %",
+            100.0 * el,
+            100.0 * ew,
+            100.0 * ep,
+            100.0 * err(len[i], drained.k_vertex_half_length(t))
+        );
+        assert!(
+            el <= 0.01 && ew <= 0.01 && ep <= 0.03,
+            "t = {t}: {el:.4} {ew:.4} {ep:.4}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 fn setup_error(case: &str, sets: &[&str]) -> String {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     match Case::load(&root().join(case), &sets) {
