@@ -187,8 +187,12 @@ fn friction_split_sums_the_pump_rate_and_limited_entry_evens_the_clusters() {
 /// 20 m share by at least one such step (0.05), and below an even third. Measured (effective
 /// stress on the dry interfaces): lengths 32/16/32, 28/12/28, 20/16/20 m, shares 0.200, 0.176,
 /// 0.286 at 5, 10, 20 m (with the total-stress law before it 0.16, 0, 0.29). The order of 5 and
-/// 10 m hangs on the breakdown edge (module note) and is the default-resolution study's
-/// (docs/study.md).
+/// 10 m hangs on the breakdown edge (module note). At 5 m the scene is bistable: the middle
+/// share is 16–20 % or 43–47 %, and which one a run takes flips with the mesh (suppressed here,
+/// leading on the default 1 m mesh) and between equivalent descriptions of the rock (on 0.5 m
+/// the scene leads and its undrained variant is suppressed), and on the 0.5 m mesh the 10 m
+/// point leads as well (docs/study.md "Cluster spacing"); this asserts the coarse scene's
+/// state, the paper's, not a converged one.
 #[test]
 fn the_middle_fracture_is_suppressed_at_close_spacing() {
     let share = |s: &str| {
