@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+mod common;
+
 use monofrac::case::Case;
 use monofrac::model::Model;
 use monofrac::solve::Simulation;
@@ -163,28 +165,19 @@ fn terzaghi_and_mandel_match_the_series_solutions() {
 /// of E'_u and of the toughness its cohesive law carries, K = √(G_c E'_u) with G_c = K_Ic²/E'
 /// (the law derives G_c from the drained E'), to the verification targets of the elastic case:
 /// 1 % in length and inlet opening, 3 % in net pressure, at t = 1…5 s. Measured: 0.92, 0.92,
-/// 2.66 % (the drained elastic case on this mesh: 0.57, 0.57, 1.07 %; the P1 pore pressure adds
-/// the rest, 0.4–0.6 % on the h = 0.05 m path). Against the drained vertex the length is 5.0–5.8 %
-/// long, so a coupling that left the crack drained fails the test.
+/// 2.66 % (the drained elastic case on this mesh: 0.57, 0.57, 1.07 %; the matrix differs from
+/// the equivalent elastic rock by 0.3–1.6 % here, 0.4–0.65 % on the h = 0.05 m path: the P1 pore
+/// pressure near the tip). Against the drained vertex the length is 5.0–5.8 % long, so a
+/// coupling that left the crack drained fails the test.
 #[test]
 fn undrained_matrix_kgd_is_the_k_vertex_of_the_undrained_moduli() {
-    let out = std::env::temp_dir().join(format!("monofrac_poro_undrained_{}", std::process::id()));
-    let sets: Vec<String> = [
+    let sets = [
         "rock.permeability=0",
         "rock.biot_coefficient=0.61",
         "rock.biot_modulus=20e9",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let opts = monofrac::run::RunOptions {
-        quiet: true,
-        no_fields: true,
-        ..Default::default()
-    };
-    let path = root().join("cases/kgd_toughness.toml");
-    let c = Case::load(&path, &sets).unwrap();
-    let r = monofrac::run::run_case(&path, &sets, &out, &opts).unwrap_or_else(|e| panic!("{e}"));
+    ];
+    let c = common::case("kgd_toughness", &sets);
+    let (r, out) = common::run_quiet("kgd_toughness", &sets, "undrained-kgd");
     assert!(r.summary.mass_balance_error <= 1e-8);
     let (e, nu) = (c.rock.youngs_modulus, c.rock.poisson_ratio);
     let (alpha, m) = (0.61, 20e9);
