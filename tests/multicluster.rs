@@ -192,7 +192,8 @@ fn friction_split_sums_the_pump_rate_and_limited_entry_evens_the_clusters() {
 /// leading on the default 1 m mesh) and between equivalent descriptions of the rock (on 0.5 m
 /// the scene leads and its undrained variant is suppressed), and on the 0.5 m mesh the 10 m
 /// point leads as well (docs/study.md "Cluster spacing"); this asserts the coarse scene's
-/// state, the paper's, not a converged one.
+/// state, the paper's, not a converged one. (With K_Ic = 10.6 MPa·m^½, a process zone of 1.1 m,
+/// the 0.5 m mesh gives the paper's suppression at 5, 10 and 20 m: 16.5, 17.8, 21.4 %.)
 #[test]
 fn the_middle_fracture_is_suppressed_at_close_spacing() {
     let share = |s: &str| {
