@@ -926,9 +926,8 @@ fn sneddon_crack_converges_at_first_order() {
 /// that cannot carry the viscous suction (docs/verification.md "M vertex").
 /// Asserted: the 1 % in ℓ and w0, and 1 % (not the 3 %) in p0: in this domain
 /// the clamped boundary no longer stiffens the crack (at R = 200 m it added 0.5 % at 80 s and
-/// 2.4 % at ℓ = 30 m), so the pressure carries the same tip error as the length; the match at
-/// one element length gives 1.38 % in p0 on this mesh to 200 s (not rerun to 100 s), without
-/// the asymptote ℓ fails by 6×. The space error of the match (−1.43 % in ℓ with steps of at
+/// 2.4 % at ℓ = 30 m), so the pressure carries the same tip error as the length (the first
+/// version's 1.38 % above would fail it). The space error of the match (−1.43 % in ℓ with steps of at
 /// most 0.1 s) and the time error of the case's steps (about +1.5 %) partly cancel: the test
 /// guards the shipped combination, not either alone.
 #[test]

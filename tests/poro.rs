@@ -166,8 +166,8 @@ fn terzaghi_and_mandel_match_the_series_solutions() {
 /// (the law derives G_c from the drained E'), to the verification targets of the elastic case:
 /// 1 % in length and inlet opening, 3 % in net pressure, at t = 1…5 s. Measured: 0.92, 0.92,
 /// 2.66 % (the drained elastic case on this mesh: 0.57, 0.57, 1.07 %; the matrix differs from
-/// the equivalent elastic rock by 0.3–1.6 % here, 0.4–0.65 % on the h = 0.05 m path: the P1 pore
-/// pressure near the tip). Against the drained vertex the length is 5.0–5.8 % long, so a
+/// the equivalent elastic rock by 0.3–1.6 % here, 0.4–0.65 % on the h = 0.05 m path, likely the
+/// P1 pore pressure near the tip; not isolated). Against the drained vertex the length is 5.0–5.8 % long, so a
 /// coupling that left the crack drained fails the test.
 #[test]
 fn undrained_matrix_kgd_is_the_k_vertex_of_the_undrained_moduli() {
@@ -179,16 +179,20 @@ fn undrained_matrix_kgd_is_the_k_vertex_of_the_undrained_moduli() {
     let c = common::case("kgd_toughness", &sets);
     let (r, out) = common::run_quiet("kgd_toughness", &sets, "undrained-kgd");
     assert!(r.summary.mass_balance_error <= 1e-8);
+    use monofrac::constitutive::elastic::plane_modulus;
     let (e, nu) = (c.rock.youngs_modulus, c.rock.poisson_ratio);
-    let (alpha, m) = (0.61, 20e9);
-    let (k_dry, g) = (e / (3.0 * (1.0 - 2.0 * nu)), e / (2.0 * (1.0 + nu)));
-    let k_u = k_dry + alpha * alpha * m;
-    let nu_u = (3.0 * k_u - 2.0 * g) / (2.0 * (3.0 * k_u + g));
-    let e_u = 2.0 * g * (1.0 + nu_u);
+    // G and ν_u of K_u = K + α² M_b (the conversion the Mandel solution uses; k/μ plays no part)
+    let biot = monofrac::analytic::mandel::biot_to_mandel(
+        e,
+        nu,
+        c.rock.biot_coefficient.unwrap(),
+        c.rock.biot_modulus.unwrap(),
+        0.0,
+    );
+    let (nu_u, e_u) = (biot.nu_u, 2.0 * biot.shear * (1.0 + biot.nu_u));
     let k_ic = c.cohesive.fracture_toughness.unwrap();
-    let g_c = k_ic * k_ic * (1.0 - nu * nu) / e;
-    let e_prime_u = e_u / (1.0 - nu_u * nu_u);
-    let k_eff = (g_c * e_prime_u).sqrt();
+    let g_c = k_ic * k_ic / plane_modulus(e, nu);
+    let k_eff = (g_c * plane_modulus(e_u, nu_u)).sqrt();
     let undrained = monofrac::analytic::kgd::KgdParams::from_material(
         e_u,
         nu_u,
